@@ -1,0 +1,13 @@
+"""The `imr` command line: thin wrappers over the library."""
+
+from __future__ import annotations
+
+from imr.cli import inputs, scheduling  # noqa: F401  (registers the commands)
+from imr.cli.app import app
+
+
+def main() -> None:
+    app()
+
+
+__all__ = ["app", "main"]

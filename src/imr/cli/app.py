@@ -1,0 +1,55 @@
+"""The typer application and the one place where errors become exit codes.
+
+Exit codes: 0 success; 1 bad input (the message says what to fix); 2 bad usage;
+3 no schedule exists or none was found; 4 internal error (a bug in imr).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import ParamSpec, TypeVar
+
+import typer
+from rich.console import Console
+
+from imr.errors import ImrError, InputError, InternalError, UserError
+
+app = typer.Typer(
+    name="imr",
+    help="Industrial multi-robot task planning, scheduling and program generation.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+out = Console(highlight=False, soft_wrap=True)
+err = Console(stderr=True, highlight=False, soft_wrap=True)
+
+EXIT_INPUT, EXIT_NO_SCHEDULE, EXIT_INTERNAL = 1, 3, 4
+
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+def friendly(command: Callable[P, R]) -> Callable[P, R]:
+    """Turn imr's errors into one plain line each on stderr and a non-zero exit code."""
+
+    @functools.wraps(command)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+        try:
+            return command(*args, **kwargs)
+        except InputError as exc:
+            for line in exc.lines():
+                err.print(f"error: {line}", markup=False)
+            raise typer.Exit(EXIT_INPUT) from None
+        except UserError as exc:
+            err.print(f"error: {exc}", markup=False)
+            raise typer.Exit(EXIT_INPUT) from None
+        except InternalError as exc:
+            err.print(f"internal error (please report): {exc}", markup=False)
+            raise typer.Exit(EXIT_INTERNAL) from None
+        except ImrError as exc:
+            err.print(f"error: {exc}", markup=False)
+            raise typer.Exit(EXIT_INPUT) from None
+
+    return wrapper

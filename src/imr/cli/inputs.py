@@ -1,0 +1,53 @@
+"""`imr validate`, `imr schema`, `imr examples`: checking and describing inputs."""
+
+from __future__ import annotations
+
+import json
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from imr import examples
+from imr.cli.app import app, friendly, out
+from imr.plan import TaskPlan, load_plan
+from imr.scene import Scene, load_scene
+
+
+class SchemaName(StrEnum):
+    scene = "scene"
+    plan = "plan"
+
+
+@app.command()
+@friendly
+def validate(
+    scene: Annotated[Path, typer.Argument(help="Scene JSON file.")],
+    plan: Annotated[Path | None, typer.Option(help="Also validate this plan against it.")] = None,
+    flexible: Annotated[bool, typer.Option(help="Allow operations without a robot.")] = False,
+) -> None:
+    """Check a scene (and optionally a plan); print one line per problem."""
+    loaded = load_scene(scene)
+    out.print(
+        f"ok: {scene}: {len(loaded.robots)} robots, {len(loaded.machines)} machines, "
+        f"{len(loaded.workpieces)} workpieces"
+    )
+    if plan is not None:
+        h = load_plan(plan, loaded, flexible=flexible)
+        out.print(f"ok: {plan}: {len(h.operations)} operations, {len(h.allocations)} allocations")
+
+
+@app.command()
+def schema(which: Annotated[SchemaName, typer.Argument(help="scene or plan")]) -> None:
+    """Print the JSON Schema of scene or plan files."""
+    model = Scene if which is SchemaName.scene else TaskPlan
+    out.print_json(json.dumps(model.model_json_schema()))
+
+
+@app.command("examples")
+def list_examples() -> None:
+    """List the bundled example cells (use them with --example NAME)."""
+    for name in examples.names():
+        text = examples.example_file(name, "instruction.txt").read_text().strip()
+        out.print(f"{name}: {text}")

@@ -1,0 +1,146 @@
+"""`imr schedule`, `imr graph`, `imr jssp`: solving disjunctive graphs."""
+
+from __future__ import annotations
+
+import json
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from imr import examples
+from imr.cli.app import EXIT_NO_SCHEDULE, app, err, friendly, out
+from imr.errors import UserError
+from imr.graph import DisjunctiveGraph, build_graph, unallocate
+from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
+from imr.graph.schedule_graph import ScheduleGraph, orient
+from imr.jobshop import load_jssp
+from imr.plan import load_plan
+from imr.report.gantt import write_gantt
+from imr.report.tables import operations_table, summary_line, timeline_table
+from imr.scene import load_scene
+from imr.solvers import SOLVERS, SolveResult, SolverOptions, solve
+
+SolverName = StrEnum("SolverName", {name: name for name in SOLVERS})  # type: ignore[misc]
+
+SceneArg = Annotated[Path | None, typer.Argument(help="Scene JSON file.", show_default=False)]
+PlanArg = Annotated[Path | None, typer.Argument(help="Plan JSON file.", show_default=False)]
+ExampleOpt = Annotated[
+    str | None, typer.Option(help="Use a bundled example instead of SCENE and PLAN.")
+]
+SolverOpt = Annotated[SolverName, typer.Option(help="Scheduler.")]
+TimeOpt = Annotated[float, typer.Option(help="Time limit in seconds (cpsat).")]
+WorkersOpt = Annotated[int, typer.Option(help="Search workers (cpsat).")]
+FlexOpt = Annotated[bool, typer.Option(help="Let the solver choose every allocation.")]
+
+
+def _inputs(
+    scene: Path | None, plan: Path | None, example: str | None, flexible: bool
+) -> DisjunctiveGraph:
+    if example is not None:
+        scene, plan = (
+            examples.example_file(example, "scene.json"),
+            examples.example_file(example, "plan.json"),
+        )
+    if scene is None or plan is None:
+        raise UserError("give SCENE and PLAN files, or --example NAME (see `imr examples`)")
+    loaded = load_scene(scene)
+    graph = build_graph(loaded, load_plan(plan, loaded, flexible=flexible))
+    return unallocate(graph) if flexible else graph
+
+
+def _solved(
+    graph: DisjunctiveGraph, solver: str, time_limit: float, workers: int
+) -> tuple[SolveResult, ScheduleGraph]:
+    result = solve(graph, solver, SolverOptions(time_limit=time_limit, workers=workers))
+    if result.schedule is None:
+        err.print(f"no schedule: {result.status.value}: {result.message}", markup=False)
+        raise typer.Exit(EXIT_NO_SCHEDULE)
+    return result, orient(graph, result.schedule)
+
+
+@app.command()
+@friendly
+def schedule(
+    scene: SceneArg = None,
+    plan: PlanArg = None,
+    example: ExampleOpt = None,
+    solver: SolverOpt = SolverName["fifo"],
+    flexible: FlexOpt = False,
+    time_limit: TimeOpt = 10.0,
+    workers: WorkersOpt = 2,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of tables.")] = False,
+    gantt: Annotated[Path | None, typer.Option(help="Write a Gantt chart (PNG/SVG/PDF).")] = None,
+) -> None:
+    """Schedule a task plan in a scene and print the checked schedule."""
+    graph = _inputs(scene, plan, example, flexible)
+    result, f = _solved(graph, solver.value, time_limit, workers)
+    if gantt is not None:
+        write_gantt(f.graph, f.schedule, gantt)
+    if as_json:
+        doc = result.to_json() | {"graph": graph.name, "allocation": f.schedule.allocation}
+        out.print_json(json.dumps(doc))
+        return
+    out.print(timeline_table(f))
+    out.print(operations_table(f))
+    out.print(summary_line(result))
+    if gantt is not None:
+        out.print(f"Gantt chart written to {gantt}")
+
+
+class GraphFormat(StrEnum):
+    json = "json"
+    dot = "dot"
+
+
+@app.command()
+@friendly
+def graph(
+    scene: SceneArg = None,
+    plan: PlanArg = None,
+    example: ExampleOpt = None,
+    fmt: Annotated[GraphFormat, typer.Option("--format", help="json or dot.")] = GraphFormat.json,
+    solved: Annotated[
+        SolverName | None, typer.Option("--solve", help="Also solve and export F.")
+    ] = None,
+    flexible: FlexOpt = False,
+    time_limit: TimeOpt = 10.0,
+) -> None:
+    """Export the disjunctive graph G (or, with --solve, the schedule graph F)."""
+    g = _inputs(scene, plan, example, flexible)
+    f = _solved(g, solved.value, time_limit, 2)[1] if solved is not None else None
+    if fmt is GraphFormat.dot:
+        typer.echo(schedule_graph_to_dot(f) if f is not None else graph_to_dot(g), nl=False)
+    else:
+        typer.echo(json.dumps(graph_to_json(g, f), indent=2))
+
+
+@app.command()
+@friendly
+def jssp(
+    file: Annotated[Path, typer.Argument(help="Job-shop instance in the standard text format.")],
+    solver: SolverOpt = SolverName["cpsat"],
+    time_limit: TimeOpt = 10.0,
+    workers: WorkersOpt = 2,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Solve a classic job-shop instance; print makespan, status, bound and time."""
+    g = load_jssp(file)
+    result = solve(g, solver.value, SolverOptions(time_limit=time_limit, workers=workers))
+    doc = {
+        "instance": g.name,
+        "jobs": len({n.workpiece for n in g.nodes}),
+        "operations": len(g.nodes),
+        "solver": result.solver,
+        "status": result.status.value,
+        "makespan": result.makespan,
+        "lower_bound": result.lower_bound,
+        "wall_time": round(result.wall_time, 3),
+    }
+    if as_json:
+        typer.echo(json.dumps(doc))
+    else:
+        out.print(" ".join(f"{k}={v}" for k, v in doc.items()))
+    if result.schedule is None:
+        raise typer.Exit(EXIT_NO_SCHEDULE)

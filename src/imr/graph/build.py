@@ -1,0 +1,135 @@
+"""Building G from a scene and a validated plan, one explicit step at a time:
+
+1. `nodes`: one vertex per operation, with its robot (A) and candidate robots;
+2. `conjunctive_arcs`: C from the per-workpiece sequences Q, plus S and T;
+3. `machine_edges`: D_M between processing operations on the same exclusive machine;
+4. `robot_edges`: D_R between operations allocated to the same robot;
+5. `stays`: when each workpiece occupies each machine, for the capacity constraint.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import replace
+from itertools import combinations, pairwise
+
+from imr.graph.model import (
+    SOURCE,
+    TERMINAL,
+    Arc,
+    ArcKind,
+    DisjunctiveGraph,
+    Node,
+    Resources,
+    Stay,
+)
+from imr.plan.models import TaskPlan
+from imr.plan.validate import capable_robots
+from imr.scene.models import Scene
+
+
+def nodes(scene: Scene, plan: TaskPlan) -> tuple[Node, ...]:
+    robot_of = plan.robot_of
+    return tuple(
+        Node(
+            id=op.id,
+            index=i,
+            type=op.type.value,
+            workpiece=op.workpiece,
+            duration=op.duration,
+            machine_1=op.machine_1,
+            machine_2=op.machine_2,
+            robot=robot_of.get(op.id),
+            candidates=tuple(capable_robots(scene, op)),
+        )
+        for i, op in enumerate(plan.operations)
+    )
+
+
+def conjunctive_arcs(chains: Iterable[Sequence[str]]) -> tuple[Arc, ...]:
+    """S -> first, each consecutive pair, last -> T, for every workpiece's chain."""
+    arcs: list[Arc] = []
+    for chain in chains:
+        if not chain:
+            continue
+        path = [SOURCE, *chain, TERMINAL]
+        arcs += [Arc(a, b, ArcKind.CONJUNCTIVE) for a, b in pairwise(path)]
+    return tuple(arcs)
+
+
+def _pairwise_by(group: Mapping[str, list[Node]], kind: ArcKind) -> tuple[Arc, ...]:
+    return tuple(
+        Arc(a.id, b.id, kind, resource)
+        for resource, members in group.items()
+        for a, b in combinations(sorted(members, key=lambda n: n.index), 2)
+    )
+
+
+def machine_edges(all_nodes: Iterable[Node], exclusive: frozenset[str]) -> tuple[Arc, ...]:
+    by_machine: dict[str, list[Node]] = defaultdict(list)
+    for n in all_nodes:
+        if n.processing_machine in exclusive:
+            by_machine[n.machine_1].append(n)
+    return _pairwise_by(by_machine, ArcKind.MACHINE)
+
+
+def robot_edges(all_nodes: Iterable[Node]) -> tuple[Arc, ...]:
+    by_robot: dict[str, list[Node]] = defaultdict(list)
+    for n in all_nodes:
+        if n.robot is not None:
+            by_robot[n.robot].append(n)
+    return _pairwise_by(by_robot, ArcKind.ROBOT)
+
+
+def stays(
+    chains: Mapping[str, Sequence[str]],
+    by_id: Mapping[str, Node],
+    initial_location: Mapping[str, str],
+) -> tuple[Stay, ...]:
+    """Follow each workpiece from where it starts through its transports.
+
+    Workpieces that no operation moves still occupy their machine for the whole schedule.
+    """
+    out: list[Stay] = []
+    for workpiece, where in initial_location.items():
+        here, enter = where, None
+        for oid in chains.get(workpiece, ()):
+            node = by_id[oid]
+            if node.is_transport and node.machine_2 is not None:
+                out.append(Stay(workpiece, here, enter, oid))
+                here, enter = node.machine_2, oid
+        out.append(Stay(workpiece, here, enter, None))
+    return tuple(out)
+
+
+def build_graph(scene: Scene, plan: TaskPlan) -> DisjunctiveGraph:
+    """G for a plan that `imr.plan.check_plan` accepted."""
+    vertices = nodes(scene, plan)
+    chains = {p.workpiece: list(p.operations) for p in plan.precedence}
+    resources = Resources(
+        exclusive_machines=frozenset(m.id for m in scene.machines if m.exclusive),
+        capacity={m.id: m.capacity for m in scene.machines if m.capacity is not None},
+        initial_location=dict(scene.initial_location),
+    )
+    return DisjunctiveGraph(
+        nodes=vertices,
+        conjunctive=conjunctive_arcs(chains.values()),
+        machine_edges=machine_edges(vertices, resources.exclusive_machines),
+        robot_edges=robot_edges(vertices),
+        resources=resources,
+        stays=stays(chains, {n.id: n for n in vertices}, resources.initial_location),
+        name=scene.name,
+    )
+
+
+def allocate(graph: DisjunctiveGraph, allocation: Mapping[str, str]) -> DisjunctiveGraph:
+    """The same graph with robots fixed by `allocation`, and D_R rebuilt to match."""
+    vertices = tuple(replace(n, robot=allocation.get(n.id, n.robot)) for n in graph.nodes)
+    return replace(graph, nodes=vertices, robot_edges=robot_edges(vertices))
+
+
+def unallocate(graph: DisjunctiveGraph) -> DisjunctiveGraph:
+    """The same graph with every robot left for a flexible solver to choose."""
+    vertices = tuple(replace(n, robot=None) for n in graph.nodes)
+    return replace(graph, nodes=vertices, robot_edges=())

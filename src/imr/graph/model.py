@@ -1,0 +1,132 @@
+"""The disjunctive graph G = {V, C, D_M, D_R} of Section III-A, as plain data.
+
+Beyond the paper, G also carries the facts the capacity constraint needs (which
+machines hold how many workpieces, and the "stays" of workpieces on machines), so that a
+graph alone is a complete scheduling problem for every solver and for the checker.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from enum import StrEnum
+from functools import cached_property
+
+SOURCE = "S"
+TERMINAL = "T"
+TRANSPORT = "transport"
+
+
+class ArcKind(StrEnum):
+    """C, D_M and D_R."""
+
+    CONJUNCTIVE = "conjunctive"
+    MACHINE = "machine"
+    ROBOT = "robot"
+
+
+@dataclass(frozen=True)
+class Node:
+    """A vertex V: one operation with what it needs.
+
+    `robot` is the allocated robot (None when the solver is to choose, or when the problem
+    has no robots, as in classic job-shop instances). `candidates` lists the robots that
+    could do it, for flexible allocation.
+    """
+
+    id: str
+    index: int
+    type: str
+    workpiece: str
+    duration: int
+    machine_1: str
+    machine_2: str | None = None
+    robot: str | None = None
+    candidates: tuple[str, ...] = ()
+
+    @property
+    def is_transport(self) -> bool:
+        return self.type == TRANSPORT
+
+    @property
+    def processing_machine(self) -> str | None:
+        """The machine this operation processes on (None for transports)."""
+        return None if self.is_transport else self.machine_1
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A conjunctive arc tail -> head, or a disjunctive edge {tail, head} on `resource`."""
+
+    tail: str
+    head: str
+    kind: ArcKind
+    resource: str | None = None
+
+
+@dataclass(frozen=True)
+class Stay:
+    """Workpiece `workpiece` occupies `machine` from the start of `enter` (None: from time
+    0, it starts there) to the end of `leave` (None: until the end, it stays)."""
+
+    workpiece: str
+    machine: str
+    enter: str | None
+    leave: str | None
+
+
+@dataclass(frozen=True)
+class Resources:
+    """What constrains operations besides precedence."""
+
+    exclusive_machines: frozenset[str] = frozenset()
+    capacity: Mapping[str, int] = field(default_factory=dict)  # finite capacities only
+    initial_location: Mapping[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class DisjunctiveGraph:
+    """G: vertices (operations, plus the implicit source S and terminal T), conjunctive
+    arcs C (with S -> first and last -> T per workpiece), machine edges D_M, robot edges
+    D_R, and the capacity facts (resources, stays)."""
+
+    nodes: tuple[Node, ...]
+    conjunctive: tuple[Arc, ...]
+    machine_edges: tuple[Arc, ...]
+    robot_edges: tuple[Arc, ...]
+    resources: Resources
+    stays: tuple[Stay, ...] = ()
+    name: str = ""
+
+    @cached_property
+    def by_id(self) -> dict[str, Node]:
+        return {n.id: n for n in self.nodes}
+
+    @cached_property
+    def predecessors(self) -> dict[str, tuple[str, ...]]:
+        """Operation id -> ids of the operations it directly follows in C (S excluded)."""
+        preds: dict[str, list[str]] = {n.id: [] for n in self.nodes}
+        for arc in self.conjunctive:
+            if arc.tail != SOURCE and arc.head != TERMINAL:
+                preds[arc.head].append(arc.tail)
+        return {k: tuple(v) for k, v in preds.items()}
+
+    @property
+    def flexible(self) -> bool:
+        """True when some operation still has no robot but has candidates."""
+        return any(n.robot is None and n.candidates for n in self.nodes)
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        seen: dict[str, None] = {}
+        for n in self.nodes:
+            for r in (n.robot, *n.candidates):
+                if r is not None:
+                    seen.setdefault(r)
+        return tuple(seen)
+
+    def stays_on(self, machine: str) -> tuple[Stay, ...]:
+        return tuple(s for s in self.stays if s.machine == machine)
+
+    def total_duration(self) -> int:
+        return sum(n.duration for n in self.nodes)

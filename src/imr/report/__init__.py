@@ -1,0 +1,1 @@
+"""Human-facing views of plans and schedules: terminal tables and figures."""

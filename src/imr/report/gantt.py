@@ -1,0 +1,49 @@
+"""The schedule as a Gantt chart by robot (PNG, SVG or PDF, by file extension)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+from imr.graph.model import DisjunctiveGraph
+from imr.schedule import Schedule
+
+
+def _row_of(graph: DisjunctiveGraph, schedule: Schedule) -> dict[str, str]:
+    """Robot per operation; operations without a robot are drawn on their machine's row."""
+    return {s.op: s.robot or graph.by_id[s.op].machine_1 for s in schedule.slots}
+
+
+def write_gantt(
+    graph: DisjunctiveGraph, schedule: Schedule, path: str | Path, title: str = ""
+) -> Path:
+    path = Path(path)
+    rows = _row_of(graph, schedule)
+    names = sorted(set(rows.values()))
+    workpieces = sorted({n.workpiece for n in graph.nodes})
+    colours = plt.get_cmap("tab20")
+    height = max(2.0, 0.5 * len(names) + 1.2)
+    width = min(40.0, max(6.0, 0.35 * schedule.makespan + 3))
+    fig, ax = plt.subplots(figsize=(width, height))
+    for slot in schedule.slots:
+        node = graph.by_id[slot.op]
+        y = names.index(rows[slot.op])
+        colour = colours(workpieces.index(node.workpiece) % 20)
+        ax.barh(y, slot.end - slot.start, left=slot.start, color=colour, edgecolor="black")
+        if len(graph.nodes) <= 200:
+            ax.text((slot.start + slot.end) / 2, y, slot.op, ha="center", va="center", fontsize=8)
+    ax.set_yticks(range(len(names)), labels=names)
+    ax.invert_yaxis()
+    ax.set_xlabel("step")
+    ax.set_xlim(0, max(schedule.makespan, 1))
+    ax.set_title(title or f"{graph.name or 'schedule'}: makespan {schedule.makespan}")
+    ax.grid(axis="x", linestyle=":", alpha=0.6)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

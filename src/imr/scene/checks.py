@@ -1,0 +1,111 @@
+"""Referential checks of a scene: ids unique, references resolve, placements consistent."""
+
+from __future__ import annotations
+
+from collections import Counter, defaultdict
+from collections.abc import Iterable, Sequence
+
+from imr.errors import Problem
+from imr.scene.models import Scene
+
+
+def _duplicates(section: str, ids: Sequence[str]) -> Iterable[Problem]:
+    seen: set[str] = set()
+    for i, ident in enumerate(ids):
+        if ident in seen:
+            yield Problem(f"{section}[{i}].id", f"duplicate id {ident!r}")
+        seen.add(ident)
+
+
+def _clashing_ids(scene: Scene) -> Iterable[Problem]:
+    """Ids must be unique across sections too, so a plan's names are never ambiguous."""
+    owner: dict[str, str] = {}
+    sections: tuple[tuple[str, list[str]], ...] = (
+        ("robots", [r.id for r in scene.robots]),
+        ("machines", [m.id for m in scene.machines]),
+        ("workpieces", [w.id for w in scene.workpieces]),
+    )
+    for section, ids in sections:
+        for i, ident in enumerate(ids):
+            first = owner.setdefault(ident, section)
+            if first != section:
+                yield Problem(f"{section}[{i}].id", f"id {ident!r} is already used in {first}")
+
+
+def _robot_references(scene: Scene) -> Iterable[Problem]:
+    machines = scene.machines_by_id
+    for i, robot in enumerate(scene.robots):
+        for j, mid in enumerate(robot.workspace):
+            if mid not in machines:
+                yield Problem(f"robots[{i}].workspace[{j}]", f"unknown machine {mid!r}")
+        for mid, count in Counter(robot.workspace).items():
+            if count > 1:
+                yield Problem(f"robots[{i}].workspace", f"machine {mid!r} listed {count} times")
+        for dev, count in Counter(robot.devices).items():
+            if count > 1:
+                yield Problem(f"robots[{i}].devices", f"device {dev.value!r} listed {count} times")
+
+
+def _placements(scene: Scene) -> Iterable[Problem]:
+    workpieces = scene.workpieces_by_id
+    placed: dict[str, list[str]] = defaultdict(list)
+    for i, machine in enumerate(scene.machines):
+        for j, wid in enumerate(machine.workpieces):
+            if wid not in workpieces:
+                yield Problem(f"machines[{i}].workpieces[{j}]", f"unknown workpiece {wid!r}")
+            placed[wid].append(machine.id)
+    machines = scene.machines_by_id
+    for i, wp in enumerate(scene.workpieces):
+        on = placed.get(wp.id, [])
+        if len(on) > 1:
+            where = ", ".join(repr(m) for m in on)
+            yield Problem(f"workpieces[{i}]", f"{wp.id!r} is placed on several machines: {where}")
+        if wp.location is not None and wp.location not in machines:
+            yield Problem(f"workpieces[{i}].location", f"unknown machine {wp.location!r}")
+        elif wp.location is not None and on and wp.location not in on:
+            yield Problem(
+                f"workpieces[{i}].location",
+                f"says {wp.location!r} but machine {on[0]!r} lists {wp.id!r}",
+            )
+        elif wp.location is None and not on:
+            yield Problem(
+                f"workpieces[{i}]",
+                f"{wp.id!r} is on no machine (list it in a machine's workpieces or set location)",
+            )
+
+
+def _capacities(scene: Scene) -> Iterable[Problem]:
+    load = Counter(scene.initial_location.values())
+    for i, machine in enumerate(scene.machines):
+        if machine.capacity is not None and load[machine.id] > machine.capacity:
+            yield Problem(
+                f"machines[{i}].workpieces",
+                f"{load[machine.id]} workpieces at the start exceed capacity {machine.capacity}",
+            )
+
+
+def _assembly_references(scene: Scene) -> Iterable[Problem]:
+    workpieces = scene.workpieces_by_id
+    for i, wp in enumerate(scene.workpieces):
+        if wp.assemble_onto is None:
+            continue
+        if wp.assemble_onto == wp.id:
+            yield Problem(f"workpieces[{i}].assemble_onto", "a workpiece cannot go onto itself")
+        elif wp.assemble_onto not in workpieces:
+            yield Problem(
+                f"workpieces[{i}].assemble_onto", f"unknown workpiece {wp.assemble_onto!r}"
+            )
+
+
+def check_scene(scene: Scene) -> list[Problem]:
+    """Every referential problem of `scene`, in document order within each check."""
+    problems: list[Problem] = []
+    problems += _duplicates("robots", [r.id for r in scene.robots])
+    problems += _duplicates("machines", [m.id for m in scene.machines])
+    problems += _duplicates("workpieces", [w.id for w in scene.workpieces])
+    problems += _clashing_ids(scene)
+    problems += _robot_references(scene)
+    problems += _placements(scene)
+    problems += _capacities(scene)
+    problems += _assembly_references(scene)
+    return problems

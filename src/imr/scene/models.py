@@ -1,0 +1,146 @@
+"""The scene S = {R, M, W} of Section III-B as strict pydantic models.
+
+These models check shapes and values only. Cross-references (a robot's workspace names a
+real machine, a workpiece sits on exactly one machine, ...) are checked by
+`imr.scene.checks`, which `imr.scene.parse_scene` always runs.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+
+from imr.vocabulary import (
+    UNLIMITED_BY_DEFAULT,
+    Device,
+    MachineKind,
+    OperationType,
+    ProcessState,
+)
+
+Id = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1)]
+Point = (
+    tuple[float, float, float] | tuple[float, float, float, float, float, float]
+)  # x, y, z [, rx, ry, rz]
+Position = tuple[float, float]
+
+
+class Strict(BaseModel):
+    """Base for input models: unknown fields are errors, instances are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Robot(Strict):
+    """A robot arm: what it carries and which machines it can reach."""
+
+    id: Id
+    devices: list[Device] = Field(
+        default_factory=list, description="External devices the robot carries and controls."
+    )
+    workspace: list[Id] = Field(
+        default_factory=list, description="Ids of the machines inside the robot's reach."
+    )
+    position: Position | None = Field(default=None, description="Optional layout position.")
+
+    def carries(self, device: Device) -> bool:
+        return device in self.devices
+
+    def reaches(self, machine_id: str) -> bool:
+        return machine_id in self.workspace
+
+
+class Machine(Strict):
+    """A machine of the cell: a pallet, a conveyor belt, a processing table, a bin, ..."""
+
+    id: Id
+    kind: MachineKind
+    operations: list[OperationType] = Field(
+        default_factory=lambda: [OperationType.TRANSPORT],
+        description="Operation types the machine hosts; 'transport' means workpieces can be "
+        "picked from and placed on it.",
+    )
+    exclusive: bool = Field(
+        default=True,
+        description="Serves one processing operation at a time (transports are limited by "
+        "capacity instead).",
+    )
+    capacity: int | None = Field(
+        default=None,
+        ge=1,
+        description="Workpieces it holds at once; null means unlimited. When omitted: "
+        "unlimited for pallets, conveyor belts and bins, 1 for every other kind.",
+    )
+    mounted_camera: bool = Field(default=False, description="A camera is mounted above it.")
+    workpieces: list[Id] = Field(
+        default_factory=list, description="Ids of the workpieces on it at the start."
+    )
+    points: dict[Id, Point] = Field(
+        default_factory=dict, description="Named points (photo point, place point, ...)."
+    )
+    position: Position | None = Field(default=None, description="Optional layout position.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _default_capacity(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "capacity" not in data:
+            try:
+                kind = MachineKind(str(data.get("kind")))
+            except ValueError:
+                return data  # the kind error is reported by field validation
+            data = {**data, "capacity": None if kind in UNLIMITED_BY_DEFAULT else 1}
+        return data
+
+    def hosts(self, op_type: OperationType) -> bool:
+        return op_type in self.operations
+
+
+class Workpiece(Strict):
+    """A part to be processed."""
+
+    id: Id
+    type: str = Field(min_length=1, description="Free-form part type, e.g. 'steel plate'.")
+    location: Id | None = Field(
+        default=None,
+        description="Machine it starts on. Optional: machines list their workpieces; when "
+        "given, both must agree.",
+    )
+    states: list[ProcessState] = Field(
+        default_factory=list, description="Process states it already has."
+    )
+    assemble_onto: Id | None = Field(
+        default=None, description="For assembly: the workpiece this part is mounted onto."
+    )
+
+
+class Scene(Strict):
+    """An industrial cell: robots R, machines M and workpieces W."""
+
+    name: str = ""
+    description: str = ""
+    robots: list[Robot] = Field(min_length=1)
+    machines: list[Machine] = Field(min_length=1)
+    workpieces: list[Workpiece] = Field(default_factory=list)
+
+    @cached_property
+    def robots_by_id(self) -> dict[str, Robot]:
+        return {r.id: r for r in self.robots}
+
+    @cached_property
+    def machines_by_id(self) -> dict[str, Machine]:
+        return {m.id: m for m in self.machines}
+
+    @cached_property
+    def workpieces_by_id(self) -> dict[str, Workpiece]:
+        return {w.id: w for w in self.workpieces}
+
+    @cached_property
+    def initial_location(self) -> dict[str, str]:
+        """Workpiece id -> id of the machine it starts on."""
+        where = {w.id: w.location for w in self.workpieces if w.location is not None}
+        for machine in self.machines:
+            for wp in machine.workpieces:
+                where[wp] = machine.id
+        return {k: v for k, v in where.items() if v is not None}

@@ -1,0 +1,51 @@
+"""Schedulers: orient the disjunctive graph G into a schedule, checked independently.
+
+Add a solver by writing one module with a class that has `name` and `solve(graph,
+options)`, and one line in `SOLVERS`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from imr.checker import check_schedule
+from imr.errors import ScheduleCheckError, UnknownNameError
+from imr.graph.model import DisjunctiveGraph
+from imr.solvers.base import Solver, SolveResult, SolverOptions, SolveStatus
+from imr.solvers.cpsat import CpSatSolver
+from imr.solvers.fifo import FifoSolver
+
+SOLVERS: dict[str, Callable[[], Solver]] = {
+    "fifo": FifoSolver,
+    "cpsat": CpSatSolver,
+}
+
+
+def get_solver(name: str) -> Solver:
+    try:
+        return SOLVERS[name]()
+    except KeyError:
+        raise UnknownNameError("solver", name, SOLVERS) from None
+
+
+def solve(
+    graph: DisjunctiveGraph, solver: str = "fifo", options: SolverOptions | None = None
+) -> SolveResult:
+    """Run `solver` on `graph` and pass its schedule through the independent checker."""
+    result = get_solver(solver).solve(graph, options or SolverOptions())
+    if result.schedule is not None:
+        violations = check_schedule(graph, result.schedule)
+        if violations:
+            raise ScheduleCheckError(solver, violations)
+    return result
+
+
+__all__ = [
+    "SOLVERS",
+    "SolveResult",
+    "SolveStatus",
+    "Solver",
+    "SolverOptions",
+    "get_solver",
+    "solve",
+]
