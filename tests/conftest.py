@@ -1,0 +1,55 @@
+"""Shared fixtures, and a guard that fails any network access other than loopback.
+
+Tests may start their own servers on 127.0.0.1 (the LLM layer's tests do); anything else
+(a real API, a package index, DNS for a remote host) is a bug in the test.
+"""
+
+from __future__ import annotations
+
+import socket
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+DATA = Path(__file__).parent / "data"
+_LOOPBACK = {"127.0.0.1", "::1", "localhost"}
+_real_connect = socket.socket.connect
+_real_create_connection = socket.create_connection
+_real_getaddrinfo = socket.getaddrinfo
+
+
+class NetworkAccessError(AssertionError):
+    pass
+
+
+def _host(address: Any) -> str | None:
+    if isinstance(address, tuple) and address:
+        return str(address[0])
+    return None  # AF_UNIX paths and the like stay local
+
+
+def _guarded_connect(self: socket.socket, address: Any) -> Any:
+    host = _host(address)
+    if host is not None and host not in _LOOPBACK:
+        raise NetworkAccessError(f"test tried to connect to {address!r}")
+    return _real_connect(self, address)
+
+
+def _guarded_getaddrinfo(host: Any, *args: Any, **kwargs: Any) -> Any:
+    if host is not None and str(host) not in _LOOPBACK:
+        raise NetworkAccessError(f"test tried to resolve {host!r}")
+    return _real_getaddrinfo(host, *args, **kwargs)
+
+
+@pytest.fixture(autouse=True)
+def no_network(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    monkeypatch.setattr(socket.socket, "connect", _guarded_connect)
+    monkeypatch.setattr(socket, "getaddrinfo", _guarded_getaddrinfo)
+    yield
+
+
+@pytest.fixture
+def data_dir() -> Path:
+    return DATA
