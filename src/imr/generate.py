@@ -76,7 +76,8 @@ def _robots(spec: LineSpec, line: list[Machine]) -> list[Robot]:
 
 def _route(spec: LineSpec, rng: random.Random) -> list[int]:
     """Station positions (1..stations) a workpiece visits, in line order."""
-    route, here = [], 0
+    route: list[int] = []
+    here = 0
     while True:
         here += rng.choice((1, 2))
         if here > spec.stations:
