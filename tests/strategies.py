@@ -1,0 +1,199 @@
+"""Hypothesis strategies for small random cells and plans, and a brute-force optimum.
+
+Instances are small enough (at most 6 operations, durations 1-2) to enumerate every
+schedule, and free enough (random routes between machines of small capacity) that some
+of them have no schedule at all.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from itertools import product
+from typing import Any
+
+from hypothesis import strategies as st
+
+from imr.checker import check_schedule
+from imr.graph import DisjunctiveGraph, build_graph, unallocate
+from imr.graph.build import allocate
+from imr.plan import TaskPlan, capable_robots, check_plan
+from imr.scene import Scene, check_scene
+from imr.schedule import Schedule, Slot
+
+MACHINES = ["Pallet", "Table A", "Table B", "Belt"]
+PROCESS = {"Table A": "polish", "Table B": "weld"}
+TOOL = {"polish": "polishing_tool", "weld": "welding_gun", "transport": "magnetic_gripper"}
+
+
+@st.composite
+def cells(draw: st.DrawFn, max_ops: int = 6) -> tuple[Scene, TaskPlan]:
+    """A valid scene and plan with random routes, capacities, robots and allocation."""
+    cap_a = draw(st.integers(1, 2))
+    cap_b = draw(st.integers(1, 2))
+    cap_belt = draw(st.sampled_from([None, 1, 2, 3]))
+    n_wp = draw(st.integers(1, 3))
+    workpieces = [f"W{i + 1}" for i in range(n_wp)]
+    placed: dict[str, list[str]] = {m: [] for m in MACHINES}
+    for w in workpieces:
+        where = draw(st.sampled_from(["Pallet", "Pallet", "Table A", "Table B"]))
+        limit = {"Table A": cap_a, "Table B": cap_b}.get(where)
+        placed[where if limit is None or len(placed[where]) < limit else "Pallet"].append(w)
+    location = {w: m for m, ws in placed.items() for w in ws}
+    operations: list[dict[str, Any]] = []
+    precedence = []
+    for w in workpieces:
+        chain = []
+        for _ in range(draw(st.integers(1, 3))):
+            if len(operations) >= max_ops:
+                break
+            here = location[w]
+            op: dict[str, Any] = {"id": f"O{len(operations) + 1}", "workpiece": w}
+            op["duration"] = draw(st.integers(1, 2))
+            if here in PROCESS and draw(st.booleans()):
+                op |= {"type": PROCESS[here], "machine_1": here}
+            else:
+                there = draw(st.sampled_from([m for m in MACHINES if m != here]))
+                op |= {"type": "transport", "machine_1": here, "machine_2": there}
+                location[w] = there
+            operations.append(op)
+            chain.append(op["id"])
+        if chain:
+            precedence.append({"workpiece": w, "operations": chain})
+    if not operations:
+        operations.append(
+            {
+                "id": "O1",
+                "type": "transport",
+                "workpiece": workpieces[0],
+                "machine_1": location[workpieces[0]],
+                "machine_2": "Belt" if location[workpieces[0]] != "Belt" else "Pallet",
+            }
+        )
+        precedence = [{"workpiece": workpieces[0], "operations": ["O1"]}]
+    n_robots = draw(st.integers(1, 3))
+    robots = [
+        {
+            "id": f"R{r + 1}",
+            "devices": sorted(
+                set(draw(st.lists(st.sampled_from(list(TOOL.values())), max_size=2)))
+            ),
+            "workspace": sorted(set(draw(st.lists(st.sampled_from(MACHINES), max_size=4)))),
+        }
+        for r in range(n_robots)
+    ]
+    for op in operations:  # make sure someone can do each operation
+        needs = {op["machine_1"], op.get("machine_2") or op["machine_1"]}
+        if not any(
+            needs <= set(r["workspace"]) and TOOL[op["type"]] in r["devices"] for r in robots
+        ):
+            helper = robots[draw(st.integers(0, n_robots - 1))]
+            helper["workspace"] = sorted(set(helper["workspace"]) | needs)
+            helper["devices"] = sorted(set(helper["devices"]) | {TOOL[op["type"]]})
+    scene = Scene.model_validate(
+        {
+            "robots": robots,
+            "machines": [
+                {"id": "Pallet", "kind": "pallet", "workpieces": placed["Pallet"]},
+                {
+                    "id": "Table A",
+                    "kind": "polishing_table",
+                    "operations": ["transport", "polish"],
+                    "capacity": cap_a,
+                    "exclusive": draw(st.booleans()),
+                    "workpieces": placed["Table A"],
+                },
+                {
+                    "id": "Table B",
+                    "kind": "welding_table",
+                    "operations": ["transport", "weld"],
+                    "capacity": cap_b,
+                    "exclusive": True,
+                    "workpieces": placed["Table B"],
+                },
+                {
+                    "id": "Belt",
+                    "kind": "conveyor_belt",
+                    "capacity": cap_belt,
+                    "workpieces": placed["Belt"],
+                },
+            ],
+            "workpieces": [{"id": w, "type": "plate"} for w in workpieces],
+        }
+    )
+    plan = TaskPlan.model_validate({"operations": operations, "precedence": precedence})
+    allocations = [
+        {"operation": op.id, "robot": draw(st.sampled_from(capable_robots(scene, op)))}
+        for op in plan.operations
+    ]
+    plan = TaskPlan.model_validate({**plan.model_dump(mode="json"), "allocations": allocations})
+    assert not check_scene(scene), check_scene(scene)
+    assert not check_plan(scene, plan), check_plan(scene, plan)
+    return scene, plan
+
+
+@st.composite
+def graphs(draw: st.DrawFn, flexible: bool = False) -> DisjunctiveGraph:
+    scene, plan = draw(cells())
+    graph = build_graph(scene, plan)
+    return unallocate(graph) if flexible else graph
+
+
+def _allocations(graph: DisjunctiveGraph) -> Iterator[dict[str, str]]:
+    free = [n for n in graph.nodes if n.robot is None and n.candidates]
+    for choice in product(*(n.candidates for n in free)):
+        yield {n.id: r for n, r in zip(free, choice, strict=True)}
+
+
+def _fits(graph: DisjunctiveGraph, horizon: int) -> Schedule | None:
+    """Some schedule with makespan <= horizon, by depth-first search over start times."""
+    nodes = list(graph.nodes)
+    preds = graph.predecessors
+    exclusive = graph.resources.exclusive_machines
+    start: dict[str, int] = {}
+
+    def clashes(i: int, s: int) -> bool:
+        n = nodes[i]
+        for m in nodes[:i]:
+            t = start[m.id]
+            overlap = s < t + m.duration and t < s + n.duration
+            if not overlap:
+                continue
+            if n.robot is not None and n.robot == m.robot:
+                return True
+            same_machine = n.machine_1 == m.machine_1 and n.machine_1 in exclusive
+            if same_machine and not n.is_transport and not m.is_transport:
+                return True
+        return False
+
+    def search(i: int) -> Schedule | None:
+        if i == len(nodes):
+            schedule = Schedule.of(
+                [Slot(n.id, start[n.id], start[n.id] + n.duration, n.robot) for n in nodes]
+            )
+            return None if check_schedule(graph, schedule) else schedule
+        n = nodes[i]
+        earliest = max((start[p] + graph.by_id[p].duration for p in preds[n.id]), default=0)
+        for s in range(earliest, horizon - n.duration + 1):
+            if not clashes(i, s):
+                start[n.id] = s
+                found = search(i + 1)
+                if found is not None:
+                    return found
+                del start[n.id]
+        return None
+
+    # Chains are listed in O order, so predecessors always come first in `nodes`.
+    return search(0)
+
+
+def brute_force_optimum(graph: DisjunctiveGraph) -> int | None:
+    """The smallest makespan of any schedule that the checker accepts, or None."""
+    best: int | None = None
+    for allocation in _allocations(graph):
+        allocated = allocate(graph, allocation) if allocation else graph
+        limit = graph.total_duration() if best is None else best - 1
+        for horizon in range(1, limit + 1):
+            if _fits(allocated, horizon) is not None:
+                best = horizon
+                break
+    return best
