@@ -17,7 +17,6 @@ from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.jobshop import load_jssp
 from imr.plan import load_plan
-from imr.report.gantt import write_gantt
 from imr.report.tables import operations_table, summary_line, timeline_table
 from imr.scene import load_scene
 from imr.solvers import SOLVERS, SolveResult, SolverOptions, solve
@@ -77,6 +76,8 @@ def schedule(
     graph = _inputs(scene, plan, example, flexible)
     result, f = _solved(graph, solver.value, time_limit, workers)
     if gantt is not None:
+        from imr.report.gantt import write_gantt  # matplotlib is slow to import
+
         write_gantt(f.graph, f.schedule, gantt)
     if as_json:
         doc = result.to_json() | {"graph": graph.name, "allocation": f.schedule.allocation}
