@@ -13,12 +13,11 @@ from imr.checker import check_schedule
 from imr.examples import example_file
 from imr.graph import SOURCE, TERMINAL, ArcKind, DisjunctiveGraph, build_graph, unallocate
 from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
-from imr.graph.schedule_graph import orient
+from imr.graph.schedule_graph import left_shift, orient
 from imr.plan import TaskPlan, load_plan
 from imr.scene import Scene, load_scene
 from imr.schedule import Schedule
 from imr.solvers import solve
-from imr.solvers.compact import left_shift
 from tests.strategies import graphs
 
 
@@ -108,7 +107,10 @@ def test_schedule_graph_orients_every_edge_by_start_time(graph: DisjunctiveGraph
     result = solve(graph, "fifo")
     assert result.schedule is not None
     f = orient(graph, result.schedule)
-    assert len(f.arcs) == 12 + 3 + 9
+    assert len(f.arcs) == 12 + 3 + 9 + 1
+    capacity = [(a.tail, a.head) for a in f.arcs if a.kind is ArcKind.CAPACITY]
+    assert capacity == [("O3", "O7")]  # W3 enters the two-place table after W1 leaves
+    assert f.earliest_starts() == {s.op: s.start for s in result.schedule.slots}
     starts = result.schedule.by_op
     for arc in f.arcs:
         if arc.kind is not ArcKind.CONJUNCTIVE:

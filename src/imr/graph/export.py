@@ -16,6 +16,7 @@ _STYLE = {
     ArcKind.CONJUNCTIVE: 'color="#2e7d32", style=solid',
     ArcKind.MACHINE: 'color="#e65100", style=dotted',
     ArcKind.ROBOT: 'color="#1565c0", style=dotted',
+    ArcKind.CAPACITY: 'color="#6a1b9a", style=dashed',
 }
 
 

@@ -18,11 +18,12 @@ TRANSPORT = "transport"
 
 
 class ArcKind(StrEnum):
-    """C, D_M and D_R."""
+    """C, D_M and D_R; and, in F only, capacity arcs (see `imr.graph.schedule_graph`)."""
 
     CONJUNCTIVE = "conjunctive"
     MACHINE = "machine"
     ROBOT = "robot"
+    CAPACITY = "capacity"
 
 
 @dataclass(frozen=True)
