@@ -18,7 +18,7 @@ from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.jobshop import load_jssp
 from imr.plan import load_plan
 from imr.report.tables import operations_table, summary_line, timeline_table
-from imr.scene import load_scene
+from imr.scene import Scene, load_scene
 from imr.solvers import SOLVERS, SolveResult, SolverOptions, solve
 
 SolverName = StrEnum("SolverName", {name: name for name in SOLVERS})  # type: ignore[misc]
@@ -34,9 +34,10 @@ WorkersOpt = Annotated[int, typer.Option(help="Search workers (cpsat).")]
 FlexOpt = Annotated[bool, typer.Option(help="Let the solver choose every allocation.")]
 
 
-def _inputs(
+def load_inputs(
     scene: Path | None, plan: Path | None, example: str | None, flexible: bool
-) -> DisjunctiveGraph:
+) -> tuple[Scene, DisjunctiveGraph]:
+    """The scene and its graph G, from files or from a bundled example."""
     if example is not None:
         scene, plan = (
             examples.example_file(example, "scene.json"),
@@ -46,10 +47,10 @@ def _inputs(
         raise UserError("give SCENE and PLAN files, or --example NAME (see `imr examples`)")
     loaded = load_scene(scene)
     graph = build_graph(loaded, load_plan(plan, loaded, flexible=flexible))
-    return unallocate(graph) if flexible else graph
+    return loaded, unallocate(graph) if flexible else graph
 
 
-def _solved(
+def solved(
     graph: DisjunctiveGraph, solver: str, time_limit: float, workers: int
 ) -> tuple[SolveResult, ScheduleGraph]:
     result = solve(graph, solver, SolverOptions(time_limit=time_limit, workers=workers))
@@ -73,8 +74,8 @@ def schedule(
     gantt: Annotated[Path | None, typer.Option(help="Write a Gantt chart (PNG/SVG/PDF).")] = None,
 ) -> None:
     """Schedule a task plan in a scene and print the checked schedule."""
-    graph = _inputs(scene, plan, example, flexible)
-    result, f = _solved(graph, solver.value, time_limit, workers)
+    _, graph = load_inputs(scene, plan, example, flexible)
+    result, f = solved(graph, solver.value, time_limit, workers)
     if gantt is not None:
         from imr.report.gantt import write_gantt  # matplotlib is slow to import
 
@@ -102,15 +103,15 @@ def graph(
     plan: PlanArg = None,
     example: ExampleOpt = None,
     fmt: Annotated[GraphFormat, typer.Option("--format", help="json or dot.")] = GraphFormat.json,
-    solved: Annotated[
+    solve_with: Annotated[
         SolverName | None, typer.Option("--solve", help="Also solve and export F.")
     ] = None,
     flexible: FlexOpt = False,
     time_limit: TimeOpt = 10.0,
 ) -> None:
     """Export the disjunctive graph G (or, with --solve, the schedule graph F)."""
-    g = _inputs(scene, plan, example, flexible)
-    f = _solved(g, solved.value, time_limit, 2)[1] if solved is not None else None
+    _, g = load_inputs(scene, plan, example, flexible)
+    f = solved(g, solve_with.value, time_limit, 2)[1] if solve_with is not None else None
     if fmt is GraphFormat.dot:
         typer.echo(schedule_graph_to_dot(f) if f is not None else graph_to_dot(g), nl=False)
     else:

@@ -1,0 +1,65 @@
+"""Running a job in a separate, limited process and reading back its JSON result.
+
+The child lowers its own CPU-time and address-space limits before any program code
+runs; the parent enforces the wall-clock timeout and turns every way the child can die
+(killed for CPU time, out of memory, timeout, crash, garbage on stdout) into a result
+with an error of kind "limit" or "sandbox", so one bad program never takes the caller
+down.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import tempfile
+from dataclasses import asdict, dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Limits:
+    cpu_seconds: int = 5
+    memory_mb: int = 768
+    wall_seconds: float = 20.0
+    recursion: int = 400
+    output_chars: int = 20_000
+
+
+def _failure(kind: str, message: str) -> dict[str, Any]:
+    return {"executable": False, "error": {"kind": kind, "message": message}}
+
+
+def _explain_exit(code: int, stderr: str, limits: Limits) -> dict[str, Any]:
+    if code in (-signal.SIGXCPU, -signal.SIGKILL):
+        return _failure("limit", f"CPU time limit of {limits.cpu_seconds} s exceeded")
+    if "MemoryError" in stderr:
+        return _failure("limit", f"memory limit of {limits.memory_mb} MB exceeded")
+    last = stderr.strip().splitlines()[-1:] or [f"exit code {code}"]
+    return _failure("sandbox", f"the sandbox process failed: {last[0][:300]}")
+
+
+def run_job(job: dict[str, Any], limits: Limits) -> dict[str, Any]:
+    """Send `job` to a fresh sandbox process; always returns a result dict."""
+    payload = json.dumps({**job, "limits": asdict(limits)})
+    with tempfile.TemporaryDirectory(prefix="imr-sandbox-") as cwd:
+        try:
+            proc = subprocess.run(
+                [sys.executable, "-I", "-m", "imr.sandbox.child"],
+                input=payload,
+                capture_output=True,
+                text=True,
+                timeout=limits.wall_seconds,
+                cwd=cwd,
+                env={"PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "0"},
+            )
+        except subprocess.TimeoutExpired:
+            return _failure("limit", f"wall-clock timeout of {limits.wall_seconds:g} s exceeded")
+    if proc.returncode != 0:
+        return _explain_exit(proc.returncode, proc.stderr, limits)
+    try:
+        result = json.loads(proc.stdout)
+    except json.JSONDecodeError:
+        return _failure("sandbox", "the sandbox process returned no readable result")
+    return result if isinstance(result, dict) else _failure("sandbox", "malformed result")

@@ -1,0 +1,111 @@
+"""The static check every program passes before it runs: an allow-list over the AST.
+
+Robot programs need very little Python: function definitions, assignments, calls to
+library skills and to their own functions, subscripts of scene data, literals, and
+simple `if` and `for`. Everything else (imports, attribute access beyond a few list and
+dict methods, dunder names, `exec`/`eval`/`open`/`getattr` and friends, classes, `while`,
+`try`, lambdas, comprehensions) is rejected with its line, before any code runs.
+"""
+
+from __future__ import annotations
+
+import ast
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+SAFE_BUILTINS = frozenset(
+    {
+        "abs", "bool", "dict", "enumerate", "float", "int", "len", "list", "max", "min",
+        "print", "range", "round", "sorted", "str", "sum", "tuple", "zip", "True", "False",
+        "None",
+    }
+)  # fmt: skip
+SAFE_METHODS = frozenset({"append", "extend", "get", "items", "keys", "values", "index"})
+
+_ALLOWED = (
+    ast.Module, ast.FunctionDef, ast.arguments, ast.arg, ast.Return, ast.Assign,
+    ast.AugAssign, ast.Expr, ast.Call, ast.keyword, ast.Name, ast.Load, ast.Store,
+    ast.Constant, ast.Subscript, ast.Slice, ast.Tuple, ast.List, ast.Dict, ast.If, ast.For,
+    ast.Compare, ast.BoolOp, ast.UnaryOp, ast.BinOp, ast.IfExp, ast.Pass, ast.Break,
+    ast.Continue, ast.JoinedStr, ast.FormattedValue, ast.Attribute,
+    ast.operator, ast.boolop, ast.cmpop, ast.unaryop, ast.expr_context,
+)  # fmt: skip
+
+_NAMES = {
+    ast.Import: "import", ast.ImportFrom: "import", ast.ClassDef: "class definitions",
+    ast.While: "while loops", ast.Try: "try blocks", ast.With: "with blocks",
+    ast.Lambda: "lambdas", ast.ListComp: "comprehensions", ast.DictComp: "comprehensions",
+    ast.SetComp: "comprehensions", ast.GeneratorExp: "generator expressions",
+    ast.Global: "global", ast.Nonlocal: "nonlocal", ast.Delete: "del",
+    ast.AsyncFunctionDef: "async functions", ast.Await: "await", ast.Yield: "yield",
+    ast.YieldFrom: "yield", ast.Raise: "raise", ast.Assert: "assert", ast.Starred: "*args",
+    ast.NamedExpr: "the walrus operator", ast.Set: "sets", ast.Match: "match",
+}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Violation:
+    line: int
+    message: str
+
+    def __str__(self) -> str:
+        return f"line {self.line}: {self.message}"
+
+
+def _defined_functions(tree: ast.Module) -> set[str]:
+    return {n.name for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)}
+
+
+def _check_node(node: ast.AST, callable_names: frozenset[str]) -> Iterable[str]:
+    if not isinstance(node, _ALLOWED):
+        what = _NAMES.get(type(node), type(node).__name__)
+        yield f"{what} {'are' if what.endswith('s') else 'is'} not allowed in robot programs"
+        return
+    if isinstance(node, ast.Name) and node.id.startswith("__"):
+        yield f"the name {node.id!r} is not allowed"
+    elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load) and node.id in _FORBIDDEN:
+        yield f"{node.id!r} is not allowed in robot programs"
+    elif isinstance(node, ast.Attribute) and node.attr not in SAFE_METHODS:
+        allowed = ", ".join(sorted(SAFE_METHODS))
+        yield f"attribute access '.{node.attr}' is not allowed (only {allowed})"
+    elif isinstance(node, ast.FunctionDef) and (node.decorator_list or node.name.startswith("__")):
+        yield f"function {node.name!r} may not have decorators or a dunder name"
+    elif isinstance(node, ast.Call):
+        yield from _check_call(node, callable_names)
+    elif isinstance(node, ast.arg) and node.arg.startswith("__"):
+        yield f"the parameter name {node.arg!r} is not allowed"
+
+
+def _check_call(node: ast.Call, callable_names: frozenset[str]) -> Iterable[str]:
+    func = node.func
+    if isinstance(func, ast.Name):
+        if func.id not in callable_names and func.id not in _FORBIDDEN:
+            yield f"call to {func.id!r}, which is neither a skill nor a function of the program"
+    elif not isinstance(func, ast.Attribute):
+        yield "only named functions may be called"
+
+
+_FORBIDDEN = frozenset(
+    {
+        "exec", "eval", "compile", "open", "getattr", "setattr", "delattr", "hasattr",
+        "globals", "locals", "vars", "dir", "input", "breakpoint", "type", "object", "super",
+        "memoryview", "bytearray", "exit", "quit", "help", "id", "classmethod",
+        "staticmethod", "property", "isinstance", "issubclass", "iter", "next", "format",
+        "chr", "ord", "hash",
+    }
+)  # fmt: skip
+
+
+def check_program(source: str, skills: Iterable[str]) -> list[Violation]:
+    """Every violation of the allow-list, in line order; empty means the program may run."""
+    try:
+        tree = ast.parse(source, filename="<program>")
+    except SyntaxError as exc:
+        return [Violation(exc.lineno or 0, f"syntax error: {exc.msg}")]
+    callable_names = frozenset(skills) | SAFE_BUILTINS | _defined_functions(tree)
+    violations = [
+        Violation(getattr(node, "lineno", 0), message)
+        for node in ast.walk(tree)
+        for message in _check_node(node, callable_names)
+    ]
+    return sorted(set(violations), key=lambda v: (v.line, v.message))

@@ -1,0 +1,197 @@
+"""The symbolic cell: where robots and workpieces are, what robots hold, which devices
+are on, which processes each workpiece has undergone.
+
+Skills (`imr.skills`) read and change it; they raise `SkillError` when a precondition
+fails. The executor (`imr.execution`) tells it which operation is running, so that a
+skill can refuse to move a robot the operation is not allocated to.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from imr.errors import ImrError
+from imr.scene.models import Machine, Scene
+from imr.simulator.values import HOME_PLACE, Place, ScenePoint
+
+#: Standard point names every machine has (a scene may give their coordinates).
+STANDARD_POINTS = ("Photo_Point", "Place_Point")
+
+
+class SkillError(ImrError):
+    """A skill's precondition failed: names the skill and the condition."""
+
+    def __init__(self, skill: str, message: str) -> None:
+        self.skill, self.message = skill, message
+        super().__init__(f"{skill}: {message}")
+
+
+class ConflictError(ImrError):
+    """Two operations collided at run time in a way the schedule should have excluded."""
+
+
+@dataclass
+class RobotState:
+    place: Place = HOME_PLACE
+    holding: str | None = None
+    devices_on: set[str] = field(default_factory=set)
+
+
+@dataclass
+class WorkpieceState:
+    location: str  # a machine id, or "robot:<id>" while held
+    states: set[str] = field(default_factory=set)
+
+
+@dataclass(frozen=True)
+class Fact:
+    """One element of Status(P): a workpiece's new position or a process it underwent."""
+
+    workpiece: str
+    kind: str  # "at" or "is"
+    value: str
+
+    def __str__(self) -> str:
+        return f"{self.workpiece} {self.kind} {self.value}"
+
+
+class MachineData(Mapping[str, Any]):
+    """Read-only scene data of a machine as programs see it: `machine_1['Points'][...]`."""
+
+    def __init__(self, machine: Machine) -> None:
+        points = {name: tuple(xyz) for name, xyz in machine.points.items()}
+        for name in STANDARD_POINTS:
+            points.setdefault(name, (0.0, 0.0, 0.0))
+        self._data: dict[str, Any] = {
+            "Name": machine.id,
+            "Kind": machine.kind.value,
+            "Operations": tuple(op.value for op in machine.operations),
+            "Mounted_Camera": machine.mounted_camera,
+            "Points": _ReadOnly({n: ScenePoint(machine.id, n, xyz) for n, xyz in points.items()}),
+        }
+        self.id = machine.id
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self._data:
+            raise KeyError(f"machine data has no {key!r} (it has: {', '.join(self._data)})")
+        return self._data[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        raise TypeError("scene data is read-only")
+
+    def __repr__(self) -> str:
+        return f"<machine {self.id!r}>"
+
+
+class _ReadOnly(Mapping[str, Any]):
+    def __init__(self, data: dict[str, Any]) -> None:
+        self._data = data
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self._data:
+            raise KeyError(f"no point {key!r} (points: {', '.join(self._data)})")
+        return self._data[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        raise TypeError("scene data is read-only")
+
+
+class World:
+    """The cell's state, built from a scene."""
+
+    def __init__(self, scene: Scene) -> None:
+        self.scene = scene
+        self.robots = {r.id: RobotState() for r in scene.robots}
+        self.workpieces = {
+            w.id: WorkpieceState(scene.initial_location[w.id], {s.value for s in w.states})
+            for w in scene.workpieces
+        }
+        self.machine_data = {m.id: MachineData(m) for m in scene.machines}
+        self.initial = self.snapshot()["workpieces"]
+        self.busy: dict[str, str] = {}  # exclusive machine -> operation processing on it
+        self.operation: str | None = None  # the operation whose program is running
+        self.operation_robot: str | None = None
+        self.step = 0
+        self.serial = 0
+        self.trace: list[dict[str, Any]] = []
+
+    def next_serial(self) -> int:
+        self.serial += 1
+        return self.serial
+
+    def contents(self, machine: str) -> list[str]:
+        return sorted(w for w, s in self.workpieces.items() if s.location == machine)
+
+    def is_full(self, machine: str) -> bool:
+        cap = self.scene.machines_by_id[machine].capacity
+        return cap is not None and len(self.contents(machine)) >= cap
+
+    def snapshot(self) -> dict[str, Any]:
+        return {
+            "robots": {
+                rid: {
+                    "place": str(r.place),
+                    "holding": r.holding,
+                    "devices_on": sorted(r.devices_on),
+                }
+                for rid, r in self.robots.items()
+            },
+            "workpieces": {
+                wid: {"location": w.location, "states": sorted(w.states)}
+                for wid, w in self.workpieces.items()
+            },
+        }
+
+    def status(self) -> list[Fact]:
+        """Status(P): workpiece state changes relative to the initial scene (Section V-A)."""
+        facts = []
+        for wid, now in self.snapshot()["workpieces"].items():
+            before = self.initial[wid]
+            if now["location"] != before["location"]:
+                where = now["location"]
+                where = f"held by {where[6:]}" if where.startswith("robot:") else where
+                facts.append(Fact(wid, "at", where))
+            facts += [Fact(wid, "is", s) for s in now["states"] if s not in before["states"]]
+        return sorted(facts, key=lambda f: (f.workpiece, f.kind, f.value))
+
+    # --- context the executor sets and skills use --------------------------------------
+
+    def program_line(self) -> int | None:
+        """The line of the running program that called the current skill."""
+        import sys
+
+        frame = sys._getframe(1)
+        while frame is not None:
+            if frame.f_code.co_filename == PROGRAM_FILENAME:
+                return frame.f_lineno
+            frame = frame.f_back  # type: ignore[assignment]
+        return None
+
+    def record(self, skill: str, robot: str | None, detail: str) -> None:
+        self.trace.append(
+            {
+                "step": self.step + 1,
+                "operation": self.operation,
+                "robot": robot or self.operation_robot,
+                "skill": skill,
+                "line": self.program_line(),
+                "detail": detail,
+            }
+        )
+
+
+PROGRAM_FILENAME = "<program>"
