@@ -223,7 +223,7 @@ def test_schedule_writes_a_gantt_png(invoke: Any, tmp_path: Path) -> None:
 def test_schedule_gantt_with_an_unknown_extension_is_a_clean_error(
     invoke: Any, tmp_path: Path
 ) -> None:
-    """Fails until fixed: matplotlib's ValueError escapes as a traceback."""
+    """An unsupported chart format is refused before solving, in one line."""
     result = invoke("schedule", "--example", "polishing", "--gantt", str(tmp_path / "x.txt"))
     assert_no_traceback(result)
     assert result.exit_code in (1, 2)
@@ -347,8 +347,6 @@ def test_jssp_plain_output(invoke: Any, tmp_path: Path) -> None:
         ("3\n0 2 1 1 2 1\n", ["line 1: expected 'n_jobs n_machines' (two positive integers)"]),
         ("3 3\n0 2 1 1 2 1\n", ["header says 3 jobs but 1 job lines follow"]),
         ("# nothing here\n\n", ["the file is empty"]),
-        # Fails until fixed: `_ints` looks for the bad token with `lstrip("-").isdigit()`,
-        # finds none for '--3' (or '²') and a StopIteration escapes.
         ("3 3\n0 2 1 1 2 1\n0 --3 1 1 2 1\n0 2 1 1 2 1\n", ["line 3: '--3' is not an integer"]),
     ],
     ids=["machine", "token", "time", "odd", "header", "jobs", "empty", "double-minus"],

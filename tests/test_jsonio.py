@@ -143,16 +143,15 @@ def test_read_json_on_a_missing_file_or_a_folder(tmp_path: Path) -> None:
     assert [str(p) for p in info.value.problems] == ["cannot read file (Is a directory)"]
 
 
-def test_read_json_with_a_byte_order_mark_is_an_input_error(tmp_path: Path) -> None:
+def test_read_json_tolerates_a_byte_order_mark(tmp_path: Path) -> None:
+    """Editors on Windows often save UTF-8 with a BOM; it is not a mistake worth failing."""
     path = tmp_path / "bom.json"
     path.write_bytes(b'\xef\xbb\xbf{"a": 1}')
-    with pytest.raises(SceneError):
-        read_json(path, SceneError)
+    assert read_json(path, SceneError) == {"a": 1}
 
 
 def test_read_json_on_a_file_that_is_not_utf8(tmp_path: Path) -> None:
-    """Fails until fixed: the UnicodeDecodeError escapes read_json (and reaches the CLI
-    user as a traceback); see tests/data/bad_scenes/not_utf8.json."""
+    """A file in another encoding is an input error, not a traceback."""
     path = tmp_path / "latin1.json"
     path.write_bytes('{"type": "gewälzt"}'.encode("latin-1"))
     with pytest.raises(SceneError) as info:
@@ -164,7 +163,7 @@ def test_read_json_on_a_file_that_is_not_utf8(tmp_path: Path) -> None:
 
 
 def test_read_json_on_absurdly_deep_nesting(tmp_path: Path) -> None:
-    """Fails until fixed: json.loads raises RecursionError, which read_json lets through."""
+    """json.loads raises RecursionError on absurd nesting; the user gets an input error."""
     path = tmp_path / "deep.json"
     path.write_text("[" * 100_000 + "]" * 100_000)
     with pytest.raises(SceneError):

@@ -86,12 +86,20 @@ def test_bundled_plan_is_valid() -> None:
     assert plan.operations_by_id["O3"].machines == ("Polishing table 1", "Conveyor belt")
 
 
+def unallocated(i: int) -> str:
+    """The problem for operations[i] of the example plan when it has no allocation: loads
+    (O1, O4, O7) only Robot 1 can do, polishes Robot 2, unloads Robot 3."""
+    robot = {0: "Robot 1", 1: "Robot 2", 2: "Robot 3"}[i % 3]
+    return (
+        f"operations[{i}]: operation 'O{i + 1}' is allocated to no robot "
+        f"(robots that can: {robot!r})"
+    )
+
+
 def test_a_plan_without_allocations_needs_flexible() -> None:
     data = {k: v for k, v in PLAN.items() if k != "allocations"}
     assert problems_of(data, flexible=True) == []
-    assert problems_of(data) == [
-        f"operations[{i}]: operation 'O{i + 1}' is allocated to no robot" for i in range(9)
-    ]
+    assert problems_of(data) == [unallocated(i) for i in range(9)]
     assert load_plan(BAD_PLANS / "no_allocations.json", SCENE, flexible=True).allocations == []
 
 
@@ -201,7 +209,5 @@ def test_reordering_a_sequence_breaks_it_exactly_where_the_workpiece_is_not(
 def test_dropping_allocations_names_each_unallocated_operation(drop: set[int]) -> None:
     data = copy.deepcopy(PLAN)
     data["allocations"] = [a for i, a in enumerate(data["allocations"]) if i not in drop]
-    assert problems_of(data) == [
-        f"operations[{i}]: operation 'O{i + 1}' is allocated to no robot" for i in sorted(drop)
-    ]
+    assert problems_of(data) == [unallocated(i) for i in sorted(drop)]
     assert problems_of(data, flexible=True) == []

@@ -15,11 +15,12 @@ from typing import Any
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from pydantic import BaseModel
 
 from imr import examples
 from imr.errors import Problem, SceneError
 from imr.scene import Scene, check_scene, load_scene, parse_scene
-from imr.scene.models import Machine
+from imr.scene.models import Machine, Robot, Workpiece
 from imr.vocabulary import UNLIMITED_BY_DEFAULT, MachineKind
 from tests.conftest import DATA
 
@@ -177,21 +178,42 @@ def test_ids_are_stripped() -> None:
 
 
 @pytest.mark.parametrize(
-    ("where", "path"),
+    ("where", "path", "model"),
     [
-        ([], "colour"),
-        (["robots", 0], "robots[0].colour"),
-        (["machines", 1], "machines[1].colour"),
-        (["workpieces", 0], "workpieces[0].colour"),
+        ([], "colour", Scene),
+        (["robots", 0], "robots[0].colour", Robot),
+        (["machines", 1], "machines[1].colour", Machine),
+        (["workpieces", 0], "workpieces[0].colour", Workpiece),
     ],
 )
-def test_unknown_fields_are_rejected_at_every_level(where: list[Any], path: str) -> None:
+def test_unknown_fields_are_rejected_at_every_level(
+    where: list[Any], path: str, model: type[BaseModel]
+) -> None:
     data = minimal_scene()
     target: Any = data
     for key in where:
         target = target[key]
     target["colour"] = "red"
-    assert problems_of(data) == [f"{path}: unknown field (remove it or check its spelling)"]
+    valid = ", ".join(model.model_fields)
+    assert problems_of(data) == [f"{path}: unknown field (valid fields: {valid})"]
+
+
+@pytest.mark.parametrize(
+    ("where", "typo", "meant"),
+    [
+        ([], "robot", "robots"),
+        (["robots", 0], "device", "devices"),
+        (["machines", 1], "capasity", "capacity"),
+    ],
+)
+def test_unknown_fields_suggest_the_closest_name(where: list[Any], typo: str, meant: str) -> None:
+    data = minimal_scene()
+    target: Any = data
+    for key in where:
+        target = target[key]
+    target[typo] = target.pop(meant, 1)
+    problems = problems_of(data)
+    assert any(p.endswith(f"{typo}: unknown field; did you mean {meant!r}?") for p in problems)
 
 
 def test_scenes_are_immutable() -> None:
@@ -262,7 +284,8 @@ def test_copying_an_id_always_reports_the_later_copy(
         expected = Problem(f"{later[0]}[{later[1]}].id", f"duplicate id {ident!r}")
     else:
         expected = Problem(
-            f"{later[0]}[{later[1]}].id", f"id {ident!r} is already used in {first[0]}"
+            f"{later[0]}[{later[1]}].id",
+            f"id {ident!r} is already used by {first[0]}[{first[1]}]",
         )
     with pytest.raises(SceneError) as info:
         parse_scene(data)

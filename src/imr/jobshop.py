@@ -15,13 +15,15 @@ from imr.graph.model import DisjunctiveGraph, Node, Resources
 
 
 def _ints(tokens: list[str], line_no: int, source: str) -> list[int]:
-    try:
-        return [int(t) for t in tokens]
-    except ValueError:
-        bad = next(t for t in tokens if not t.lstrip("-").isdigit())
-        raise InstanceFormatError(
-            source, [Problem(f"line {line_no}", f"{bad!r} is not an integer")]
-        ) from None
+    values = []
+    for token in tokens:
+        try:
+            values.append(int(token))
+        except ValueError:
+            raise InstanceFormatError(
+                source, [Problem(f"line {line_no}", f"{token!r} is not an integer")]
+            ) from None
+    return values
 
 
 def parse_jssp(text: str, name: str = "jssp", source: str = "instance") -> DisjunctiveGraph:

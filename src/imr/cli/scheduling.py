@@ -74,6 +74,10 @@ def schedule(
     gantt: Annotated[Path | None, typer.Option(help="Write a Gantt chart (PNG/SVG/PDF).")] = None,
 ) -> None:
     """Schedule a task plan in a scene and print the checked schedule."""
+    if gantt is not None:
+        from imr.report.gantt import check_format
+
+        check_format(gantt)
     _, graph = load_inputs(scene, plan, example, flexible)
     result, f = solved(graph, solver.value, time_limit, workers)
     if gantt is not None:

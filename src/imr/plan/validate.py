@@ -75,12 +75,18 @@ def _allocation_problems(scene: Scene, plan: TaskPlan, flexible: bool) -> Iterab
             yield Problem(f"{at}.operation", f"operation {alloc.operation!r} allocated twice")
         if robot is None:
             yield Problem(f"{at}.robot", f"unknown robot {alloc.robot!r}")
-        elif op is not None and (why := why_robot_cannot(robot, op)) is not None:
+        elif op is None or not _resolvable(scene, op):
+            continue  # the operation's own problems are reported at the operation
+        elif (why := why_robot_cannot(robot, op)) is not None:
             capable = ", ".join(repr(r) for r in capable_robots(scene, op)) or "none"
             yield Problem(at, f"{alloc.operation}: {why}; robots that can: {capable}")
     for i, op in enumerate(plan.operations):
         if not flexible and op.id not in counts:
-            yield Problem(f"operations[{i}]", f"operation {op.id!r} is allocated to no robot")
+            capable = ", ".join(repr(r) for r in capable_robots(scene, op)) or "none"
+            yield Problem(
+                f"operations[{i}]",
+                f"operation {op.id!r} is allocated to no robot (robots that can: {capable})",
+            )
         elif flexible and _resolvable(scene, op) and not capable_robots(scene, op):
             yield Problem(f"operations[{i}]", f"no robot of the scene can do {op.id!r}")
 

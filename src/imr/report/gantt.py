@@ -9,8 +9,21 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+from imr.errors import UserError
 from imr.graph.model import DisjunctiveGraph
 from imr.schedule import Schedule
+
+
+def check_format(path: str | Path) -> None:
+    """Fail early, before any solving, when matplotlib cannot write this file type."""
+    suffix = Path(path).suffix.lstrip(".").lower()
+    supported = sorted(plt.figure().canvas.get_supported_filetypes())
+    plt.close("all")
+    if suffix not in supported:
+        raise UserError(
+            f"cannot write a Gantt chart as {suffix or 'a file without extension'!r} "
+            f"({path}); use one of: {', '.join(supported)}"
+        )
 
 
 def _row_of(graph: DisjunctiveGraph, schedule: Schedule) -> dict[str, str]:

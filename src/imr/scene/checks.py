@@ -19,7 +19,7 @@ def _duplicates(section: str, ids: Sequence[str]) -> Iterable[Problem]:
 
 def _clashing_ids(scene: Scene) -> Iterable[Problem]:
     """Ids must be unique across sections too, so a plan's names are never ambiguous."""
-    owner: dict[str, str] = {}
+    owner: dict[str, str] = {}  # id -> "section[index]" where it first appears
     sections: tuple[tuple[str, list[str]], ...] = (
         ("robots", [r.id for r in scene.robots]),
         ("machines", [m.id for m in scene.machines]),
@@ -27,9 +27,9 @@ def _clashing_ids(scene: Scene) -> Iterable[Problem]:
     )
     for section, ids in sections:
         for i, ident in enumerate(ids):
-            first = owner.setdefault(ident, section)
-            if first != section:
-                yield Problem(f"{section}[{i}].id", f"id {ident!r} is already used in {first}")
+            first = owner.setdefault(ident, f"{section}[{i}]")
+            if not first.startswith(f"{section}["):
+                yield Problem(f"{section}[{i}].id", f"id {ident!r} is already used by {first}")
 
 
 def _robot_references(scene: Scene) -> Iterable[Problem]:
@@ -53,7 +53,13 @@ def _placements(scene: Scene) -> Iterable[Problem]:
         for j, wid in enumerate(machine.workpieces):
             if wid not in workpieces:
                 yield Problem(f"machines[{i}].workpieces[{j}]", f"unknown workpiece {wid!r}")
-            placed[wid].append(machine.id)
+            if machine.id not in placed[wid]:
+                placed[wid].append(machine.id)
+        for wid, count in Counter(machine.workpieces).items():
+            if count > 1:
+                yield Problem(
+                    f"machines[{i}].workpieces", f"workpiece {wid!r} listed {count} times"
+                )
     machines = scene.machines_by_id
     for i, wp in enumerate(scene.workpieces):
         on = placed.get(wp.id, [])

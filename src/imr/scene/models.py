@@ -10,7 +10,14 @@ from __future__ import annotations
 from functools import cached_property
 from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    model_validator,
+)
 
 from imr.vocabulary import (
     UNLIMITED_BY_DEFAULT,
@@ -21,9 +28,17 @@ from imr.vocabulary import (
 )
 
 Id = Annotated[str, StringConstraints(strip_whitespace=True, min_length=1)]
-Point = (
-    tuple[float, float, float] | tuple[float, float, float, float, float, float]
-)  # x, y, z [, rx, ry, rz]
+
+
+def _point_length(value: tuple[float, ...]) -> tuple[float, ...]:
+    if len(value) not in (3, 6):
+        raise ValueError(
+            f"a point needs 3 numbers (x, y, z) or 6 (x, y, z, rx, ry, rz), not {len(value)}"
+        )
+    return value
+
+
+Point = Annotated[tuple[float, ...], AfterValidator(_point_length)]  # x, y, z [, rx, ry, rz]
 Position = tuple[float, float]
 
 
