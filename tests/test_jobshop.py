@@ -53,6 +53,7 @@ def test_tabs_trailing_spaces_and_comments_are_accepted() -> None:
         ("1 2\n0 3 5 2\n", "line 2: machine 5 is not in 0..1"),
         ("1 2\n0 x 1 2\n", "line 2: 'x' is not an integer"),
         ("1 2\n0 0 1 2\n", "line 2: processing time 0 must be >= 1"),
+        ("1 2\n0 1_0 1 2\n", "line 2: '1_0' is not an integer"),
     ],
 )
 def test_malformed_instances_name_the_line(text: str, message: str) -> None:

@@ -124,3 +124,13 @@ def test_fixed_allocation_is_never_better_than_flexible(graph: DisjunctiveGraph)
 def test_each_solver_has_a_name_matching_its_registry_key() -> None:
     for name in SOLVERS:
         assert get_solver(name).name == name
+
+
+def test_cpsat_keeps_the_fifo_schedule_when_it_runs_out_of_time() -> None:
+    from imr.generate import line_with_operations
+
+    scene, plan = line_with_operations(1000, stations=24)
+    result = solve(build_graph(scene, plan), "cpsat", SolverOptions(time_limit=0.01, workers=1))
+    assert result.status is SolveStatus.FEASIBLE
+    assert result.schedule is not None
+    assert "FIFO" in result.message

@@ -7,23 +7,23 @@ measured against known optima.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from imr.errors import InstanceFormatError, Problem
 from imr.graph.build import conjunctive_arcs, machine_edges
 from imr.graph.model import DisjunctiveGraph, Node, Resources
 
+_INTEGER = re.compile(r"-?[0-9]+")
+
 
 def _ints(tokens: list[str], line_no: int, source: str) -> list[int]:
-    values = []
     for token in tokens:
-        try:
-            values.append(int(token))
-        except ValueError:
+        if not _INTEGER.fullmatch(token):
             raise InstanceFormatError(
                 source, [Problem(f"line {line_no}", f"{token!r} is not an integer")]
-            ) from None
-    return values
+            )
+    return [int(t) for t in tokens]
 
 
 def parse_jssp(text: str, name: str = "jssp", source: str = "instance") -> DisjunctiveGraph:

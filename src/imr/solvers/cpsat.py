@@ -117,6 +117,8 @@ class _Model:
 
 
 class CpSatSolver:
+    """The time limit covers the whole call: building the model and the FIFO hint count."""
+
     name = "cpsat"
 
     def solve(self, graph: DisjunctiveGraph, options: SolverOptions) -> SolveResult:
@@ -126,17 +128,30 @@ class CpSatSolver:
         if warm.schedule is not None:
             model.hint(warm.schedule)
         solver = cp_model.CpSolver()
-        solver.parameters.max_time_in_seconds = max(options.time_limit, 0.01)
+        remaining = options.time_limit - (time.perf_counter() - began)
+        solver.parameters.max_time_in_seconds = max(remaining, 0.01)
         solver.parameters.num_workers = max(options.workers, 1)
         solver.parameters.random_seed = options.seed
         code = solver.solve(model.model)
         status = _STATUS.get(code, SolveStatus.UNKNOWN)
-        schedule, bound = None, None
-        if status in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE):
-            schedule = left_shift(graph, model.read(solver))
-            bound = math.ceil(solver.best_objective_bound - 1e-6)
-        message = {
-            SolveStatus.INFEASIBLE: "no schedule satisfies the constraints (proven by CP-SAT)",
-            SolveStatus.UNKNOWN: f"no schedule found within {options.time_limit:g} s",
-        }.get(status, "")
-        return SolveResult(self.name, status, schedule, bound, time.perf_counter() - began, message)
+        if status is SolveStatus.INFEASIBLE:
+            message = "no schedule satisfies the constraints (proven by CP-SAT)"
+            return SolveResult(self.name, status, None, None, time.perf_counter() - began, message)
+        if status is SolveStatus.UNKNOWN:
+            return self._fallback(warm, options, began)
+        schedule = left_shift(graph, model.read(solver))
+        bound = math.ceil(solver.best_objective_bound - 1e-6)
+        return SolveResult(self.name, status, schedule, bound, time.perf_counter() - began)
+
+    def _fallback(self, warm: SolveResult, options: SolverOptions, began: float) -> SolveResult:
+        """CP-SAT found nothing in time: keep the FIFO schedule rather than nothing."""
+        elapsed = time.perf_counter() - began
+        if warm.schedule is None:
+            message = f"no schedule found within {options.time_limit:g} s (FIFO is stuck too)"
+            return SolveResult(
+                self.name, SolveStatus.UNKNOWN, None, warm.lower_bound, elapsed, message
+            )
+        message = f"CP-SAT found no schedule within {options.time_limit:g} s; FIFO's is returned"
+        return SolveResult(
+            self.name, SolveStatus.FEASIBLE, warm.schedule, warm.lower_bound, elapsed, message
+        )
