@@ -397,3 +397,19 @@ def test_console_script_reports_a_bad_scene_without_traceback() -> None:
         "error: tests/data/bad_scenes/duplicate_machine_id.json: machines[2].id: "
         "duplicate id 'Pallet 1'"
     ]
+
+
+def test_schedule_json_names_every_operations_machines(invoke: Any) -> None:
+    result = invoke("schedule", "--example", "polishing", "--json")
+    rows = {r["operation"]: r for r in json.loads(result.stdout)["schedule"]}
+    assert rows["O1"] == {
+        "operation": "O1",
+        "type": "transport",
+        "workpiece": "W1",
+        "machine_1": "Pallet",
+        "machine_2": "Polishing table 1",
+        "robot": "Robot 1",
+        "start": 0,
+        "end": 1,
+    }
+    assert rows["O2"]["machine_2"] is None

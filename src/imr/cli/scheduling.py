@@ -60,6 +60,26 @@ def solved(
     return result, orient(graph, result.schedule)
 
 
+def schedule_rows(f: ScheduleGraph) -> list[dict[str, object]]:
+    """Every operation with its start, end, robot and machines, in start order."""
+    rows: list[dict[str, object]] = []
+    for slot in f.schedule.slots:
+        n = f.graph.by_id[slot.op]
+        rows.append(
+            {
+                "operation": n.id,
+                "type": n.type,
+                "workpiece": n.workpiece,
+                "machine_1": n.machine_1,
+                "machine_2": n.machine_2,
+                "robot": slot.robot,
+                "start": slot.start,
+                "end": slot.end,
+            }
+        )
+    return rows
+
+
 @app.command()
 @friendly
 def schedule(
@@ -85,7 +105,11 @@ def schedule(
 
         write_gantt(f.graph, f.schedule, gantt)
     if as_json:
-        doc = result.to_json() | {"graph": graph.name, "allocation": f.schedule.allocation}
+        doc = result.to_json() | {
+            "graph": graph.name,
+            "allocation": f.schedule.allocation,
+            "schedule": schedule_rows(f),
+        }
         out.print_json(json.dumps(doc))
         return
     out.print(timeline_table(f))
