@@ -53,3 +53,12 @@ def no_network(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
 @pytest.fixture
 def data_dir() -> Path:
     return DATA
+
+
+@pytest.fixture
+def llm_server() -> Iterator[Any]:
+    """A scripted OpenAI-compatible server on 127.0.0.1 (see tests/llm_server.py)."""
+    from tests.llm_server import serve
+
+    with serve() as server:
+        yield server
