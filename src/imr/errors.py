@@ -62,6 +62,22 @@ class PlanError(InputError):
     kind = "plan"
 
 
+class TreeError(InputError):
+    """An operation process tree is malformed."""
+
+    kind = "process tree"
+
+
+class ProgramFormatError(InputError):
+    """A program does not have the P_C / P_W / P_E shape."""
+
+    kind = "program"
+
+
+class BranchError(UserError):
+    """No branch of the process tree fits an operation, or more than one does."""
+
+
 class InstanceFormatError(InputError):
     """A job-shop instance file does not follow the standard text format."""
 
