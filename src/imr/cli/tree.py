@@ -7,9 +7,13 @@ from typing import Annotated
 
 import typer
 
-from imr.cli.app import app, friendly, out
+from imr.cli.app import app, err, friendly, out
+from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, OfflineOpt, backend
+from imr.errors import UserError
 from imr.process_tree import default_tree_path, load_tree
 from imr.process_tree.render import rich_tree, tree_to_dot
+from imr.process_tree.synthesis import synthesize_tree
+from imr.programs.examples import load_examples
 
 tree_app = typer.Typer(
     help="Validate, show and synthesize operation process trees.", no_args_is_help=True
@@ -44,3 +48,28 @@ def show_tree(
     if dot is not None:
         dot.write_text(tree_to_dot(loaded), encoding="utf-8")
         out.print(f"DOT written to {dot}")
+
+
+@tree_app.command("synthesize")
+@friendly
+def synthesize(
+    examples_dir: Annotated[Path, typer.Argument(help="Folder of program examples E.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="Where to write the tree JSON.")],
+    model: ModelOpt = None,
+    base_url: BaseUrlOpt = None,
+    cache: CacheOpt = None,
+    offline: OfflineOpt = False,
+    rounds: Annotated[int, typer.Option(help="Repair rounds after the first answer.")] = 2,
+) -> None:
+    """Ask an LLM to build a tree from example programs; validate it; print it for review."""
+    report = synthesize_tree(
+        backend(model, base_url, cache, offline), load_examples(examples_dir), repair_rounds=rounds
+    )
+    for i, problem in enumerate(report.problems, 1):
+        if problem is not None:
+            err.print(f"answer {i}: {problem}", markup=False)
+    if report.tree is None:
+        raise UserError(report.summary())
+    output.write_text(report.tree.model_dump_json(indent=2) + "\n", encoding="utf-8")
+    out.print(rich_tree(report.tree))
+    out.print(f"{report.summary()}; written to {output}. Check it by hand before using it.")

@@ -33,6 +33,9 @@ _TYPE_ALIASES = {
 }  # fmt: skip
 
 
+MAX_MESSAGE = 2_000  # characters of an error message that go back to the host
+
+
 @dataclass(frozen=True)
 class OpRun:
     """One operation as the executor runs it: what it is, who does it, when, after what."""
@@ -67,7 +70,9 @@ def _split(tree: ast.Module) -> tuple[ast.Module, list[ast.Call]]:
     defs: list[ast.stmt] = []
     calls: list[ast.Call] = []
     for stmt in tree.body:
-        if isinstance(stmt, ast.FunctionDef | ast.Assign):
+        if isinstance(stmt, ast.FunctionDef) or (
+            isinstance(stmt, ast.Assign) and _is_literal(stmt.value)
+        ):
             defs.append(stmt)
         elif isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Call):
             calls.append(stmt.value)
@@ -78,6 +83,14 @@ def _split(tree: ast.Module) -> tuple[ast.Module, list[ast.Call]]:
                 "top-level statements must be function definitions or calls", stmt.lineno
             )
     return ast.Module(body=defs, type_ignores=[]), calls
+
+
+def _is_literal(node: ast.expr) -> bool:
+    try:
+        ast.literal_eval(node)
+    except (ValueError, TypeError, SyntaxError, RecursionError, MemoryError):
+        return False
+    return True
 
 
 def _literal_args(call: ast.Call) -> tuple[str, list[Any]]:
@@ -133,8 +146,9 @@ class Engine:
             self.reserved[state.location].add(wid)
 
     def _print(self, *args: Any, **_: Any) -> None:
-        if self.output.tell() < self.output_limit:
-            self.output.write(" ".join(str(a) for a in args)[: self.output_limit] + "\n")
+        room = self.output_limit - self.output.tell()
+        if room > 0:
+            self.output.write((" ".join(str(a) for a in args) + "\n")[:room])
 
     def _namespace(self) -> dict[str, Any]:
         safe = {name: getattr(builtins, name) for name in SAFE_BUILTINS if hasattr(builtins, name)}
@@ -249,5 +263,5 @@ def _error(
         "step": world.step + 1 if world.operation else None,
         "skill": skill,
         "line": line if line is not None else _program_line(exc),
-        "message": message,
+        "message": message if len(message) <= MAX_MESSAGE else message[:MAX_MESSAGE] + " [...]",
     }

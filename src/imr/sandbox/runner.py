@@ -42,7 +42,10 @@ def _explain_exit(code: int, stderr: str, limits: Limits) -> dict[str, Any]:
 
 def run_job(job: dict[str, Any], limits: Limits) -> dict[str, Any]:
     """Send `job` to a fresh sandbox process; always returns a result dict."""
-    payload = json.dumps({**job, "limits": asdict(limits)})
+    try:
+        payload = json.dumps({**job, "limits": asdict(limits)})
+    except (TypeError, ValueError) as exc:
+        return _failure("sandbox", f"the job cannot be sent to the sandbox: {exc}")
     with tempfile.TemporaryDirectory(prefix="imr-sandbox-") as cwd:
         try:
             proc = subprocess.run(

@@ -52,22 +52,25 @@ class Violation:
         return f"line {self.line}: {self.message}"
 
 
+MAX_PROGRAM_CHARS = 200_000
+
+
 def _defined_functions(tree: ast.Module) -> set[str]:
     return {n.name for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)}
 
 
-def _check_node(node: ast.AST, callable_names: frozenset[str]) -> Iterable[str]:
+def _check_node(node: ast.AST, callable_names: frozenset[str], called: bool) -> Iterable[str]:
+    """Problems of this node alone; `called` says it is the function part of a call."""
     if not isinstance(node, _ALLOWED):
         what = _NAMES.get(type(node), type(node).__name__)
         yield f"{what} {'are' if what.endswith('s') else 'is'} not allowed in robot programs"
-        return
-    if isinstance(node, ast.Name) and node.id.startswith("__"):
+    elif isinstance(node, ast.Name) and node.id.startswith("__"):
         yield f"the name {node.id!r} is not allowed"
     elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load) and node.id in _FORBIDDEN:
         yield f"{node.id!r} is not allowed in robot programs"
-    elif isinstance(node, ast.Attribute) and node.attr not in SAFE_METHODS:
+    elif isinstance(node, ast.Attribute) and not (called and node.attr in SAFE_METHODS):
         allowed = ", ".join(sorted(SAFE_METHODS))
-        yield f"attribute access '.{node.attr}' is not allowed (only {allowed})"
+        yield f"attribute access '.{node.attr}' is not allowed (only calls of {allowed})"
     elif isinstance(node, ast.FunctionDef) and (node.decorator_list or node.name.startswith("__")):
         yield f"function {node.name!r} may not have decorators or a dunder name"
     elif isinstance(node, ast.Call):
@@ -85,6 +88,24 @@ def _check_call(node: ast.Call, callable_names: frozenset[str]) -> Iterable[str]
         yield "only named functions may be called"
 
 
+#: Parts of a construct that are reported through the construct itself, never alone.
+_PARTS = (ast.alias, ast.withitem, ast.comprehension, ast.ExceptHandler, ast.match_case)
+
+
+def _violations(tree: ast.Module, callable_names: frozenset[str]) -> Iterable[Violation]:
+    """Walk without recursion (programs may nest deeply); nodes without a line take their
+    parent's, and the parts of a rejected construct are not reported on their own."""
+    stack: list[tuple[ast.AST, int, bool]] = [(tree, 1, False)]
+    while stack:
+        node, parent_line, called = stack.pop()
+        line = getattr(node, "lineno", parent_line)
+        if not isinstance(node, _PARTS):
+            yield from (Violation(line, p) for p in _check_node(node, callable_names, called))
+        for child in ast.iter_child_nodes(node):
+            is_func = isinstance(node, ast.Call) and child is node.func
+            stack.append((child, line, is_func))
+
+
 _FORBIDDEN = frozenset(
     {
         "exec", "eval", "compile", "open", "getattr", "setattr", "delattr", "hasattr",
@@ -98,14 +119,14 @@ _FORBIDDEN = frozenset(
 
 def check_program(source: str, skills: Iterable[str]) -> list[Violation]:
     """Every violation of the allow-list, in line order; empty means the program may run."""
+    if len(source) > MAX_PROGRAM_CHARS:
+        return [Violation(1, f"the program is longer than {MAX_PROGRAM_CHARS} characters")]
     try:
         tree = ast.parse(source, filename="<program>")
     except SyntaxError as exc:
         return [Violation(exc.lineno or 0, f"syntax error: {exc.msg}")]
+    except (RecursionError, MemoryError, ValueError):
+        return [Violation(1, "the program is nested too deeply to be read")]
     callable_names = frozenset(skills) | SAFE_BUILTINS | _defined_functions(tree)
-    violations = [
-        Violation(getattr(node, "lineno", 0), message)
-        for node in ast.walk(tree)
-        for message in _check_node(node, callable_names)
-    ]
-    return sorted(set(violations), key=lambda v: (v.line, v.message))
+    violations = set(_violations(tree, callable_names))
+    return sorted(violations, key=lambda v: (v.line, v.message))

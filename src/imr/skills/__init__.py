@@ -62,4 +62,25 @@ def bind(world: World) -> dict[str, Callable[..., Any]]:
     return {name: bound(skill) for name, skill in SKILLS.items()}
 
 
-__all__ = ["SKILLS", "bind"]
+#: One line per skill for prompts: the call as programs write it, and what it does.
+SKILL_SUMMARIES: dict[str, str] = {
+    "convert_to_robot": "convert_to_robot(robot, point) -> a machine point (machine['Points'][name]) in the robot's frame",
+    "motion_plan": "motion_plan(robot, target) -> a path from where the robot is to target ('home', a converted point, a picking point, trajectory, seam, edge or assembly pose)",
+    "move_by_path": "move_by_path(robot, path): follow a planned path",
+    "control_device": "control_device(robot, device, 'on'|'off', machine): device is 'camera' (on: returns an image of machine; handheld camera only from the machine's Photo_Point, else the mounted camera), 'magnetic_gripper' or 'vacuum_gripper' (on: grasp at a picking point; off: place on machine at its Place_Point), or a tool: 'polishing_tool', 'welding_gun', 'beveling_tool', 'screwdriver', 'assembly_tool'",
+    "detect_object": "detect_object(image, workpiece_name) -> the workpiece located in the image",
+    "compute_picking": "compute_picking(robot, workpiece) -> the picking point of a detected workpiece",
+    "detect_boundary": "detect_boundary(image, workpiece_name) -> the boundary of a workpiece to polish",
+    "compute_trajectory": "compute_trajectory(robot, boundary) -> a polishing trajectory (move to it before polishing)",
+    "polish_along": "polish_along(robot, trajectory): polish (polishing tool on, robot at the trajectory)",
+    "detect_weld_seam": "detect_weld_seam(image, workpiece_name) -> the weld seam (move to it before welding)",
+    "weld_along_seam": "weld_along_seam(robot, seam): weld (welding gun on, robot at the seam)",
+    "detect_bevel_edge": "detect_bevel_edge(image, workpiece_name) -> the edge to bevel (move to it first)",
+    "bevel_along_edge": "bevel_along_edge(robot, edge): bevel (beveling tool on, robot at the edge)",
+    "compute_assembly_pose": "compute_assembly_pose(robot, workpiece) -> where a detected part goes on its base (move to it first)",
+    "insert_part": "insert_part(robot, pose): insert the part (screwdriver or assembly tool on, robot at the pose)",
+}
+
+assert set(SKILL_SUMMARIES) == set(SKILLS), "every skill needs a summary for prompts"
+
+__all__ = ["SKILLS", "SKILL_SUMMARIES", "bind"]

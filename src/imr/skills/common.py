@@ -15,6 +15,8 @@ def robot_arg(world: World, skill: str, robot: Any) -> tuple[Robot, RobotState]:
     if not isinstance(robot, str) or robot not in world.scene.robots_by_id:
         names = ", ".join(repr(r) for r in world.scene.robots_by_id)
         raise SkillError(skill, f"{robot!r} is not a robot of the scene (robots: {names})")
+    if world.operation is None:
+        raise SkillError(skill, "skills run only inside an operation's function call")
     if world.operation_robot is not None and robot != world.operation_robot:
         raise SkillError(
             skill,

@@ -60,10 +60,8 @@ def polish_1(workpiece_name, machine_1, robot):
     move_by_path(robot, home_path)
 
 
-SCALE = 10**10**10
-
-
 def operation1(operation_type, workpiece, machine_1, machine_2, robot):
+    scale = 10**10**10
     transport_1(workpiece, machine_1, machine_2, robot)
 
 
