@@ -120,11 +120,11 @@ def test_bad_conditions(text: str, error: str) -> None:
 
 
 def context(devices: list[str], mounted: bool = True) -> Context:
-    robot = Robot(id="R", devices=devices, workspace=["A", "B"])  # type: ignore[list-item]
+    robot = Robot(id="R", devices=devices, workspace=["A", "B"])
     return Context(
         robot=robot,
-        machine_1=Machine(id="A", kind="polishing_table", mounted_camera=mounted),  # type: ignore[arg-type]
-        machine_2=Machine(id="B", kind="bin"),  # type: ignore[arg-type]
+        machine_1=Machine(id="A", kind="polishing_table", mounted_camera=mounted),
+        machine_2=Machine(id="B", kind="bin"),
         workpiece=Workpiece(id="W", type="plate"),
     )
 
