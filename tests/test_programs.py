@@ -74,6 +74,20 @@ def test_the_handwritten_example_parses_into_the_same_shape() -> None:
     assert program.calls[1].machine_2 is None
 
 
+WRAPPER_DOING_MORE = """\
+def t(w, a, b, r):
+    pass
+
+
+def operation1(o, w, a, b, r):
+    x = 1
+    t(w, a, b, r)
+
+
+operation1("Transport", "W1", "A", "B", "R")
+"""
+
+
 @pytest.mark.parametrize(
     ("source", "message"),
     [
@@ -88,9 +102,8 @@ def test_the_handwritten_example_parses_into_the_same_shape() -> None:
         ),
         ('operation1("Transport", "W1", "A", "B", "R")\n', "operation1: is called but not defined"),
         (
-            "def t(w, a, b, r):\n    pass\n\ndef operation1(o, w, a, b, r):\n    x = 1\n    t(w, a, b, r)\n\n"
-            'operation1("Transport", "W1", "A", "B", "R")\n',
-            "line 4: wrapper 'operation1' must only call one execution function",
+            WRAPPER_DOING_MORE,
+            "line 5: wrapper 'operation1' must only call one execution function",
         ),
         (
             "def operation1(o, w, a, b, r):\n    nothing(w)\n\n"
