@@ -225,7 +225,7 @@ def run_program(
     except SkillError as exc:
         error = _error("skill", engine, exc.message, exc, skill=exc.skill)
     except ConflictError as exc:
-        error = _error("conflict", engine, str(exc), exc)
+        error = _error("conflict", engine, str(exc), exc, skill=exc.skill)
     except ProgramFault as exc:
         error = _error("structure", engine, str(exc), exc, line=exc.line, operation=exc.operation)
     except (RecursionError, MemoryError) as exc:

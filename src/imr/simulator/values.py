@@ -22,7 +22,21 @@ class Place:
     spot: str
 
     def __str__(self) -> str:
-        return "home" if self.machine is None else f"{self.spot} of {self.machine!r}"
+        if self.machine is None:
+            return "home"
+        kind, _, workpiece = self.spot.partition(":")
+        if workpiece:
+            return f"the {_TARGET_WORDS.get(kind, kind)} of {workpiece} on {self.machine!r}"
+        return f"{self.spot} of {self.machine!r}"
+
+
+_TARGET_WORDS = {
+    "pick": "picking point",
+    "trajectory": "polishing trajectory",
+    "seam": "weld seam",
+    "edge": "bevel edge",
+    "assembly": "assembly pose",
+}
 
 
 HOME_PLACE = Place(None, HOME)

@@ -31,11 +31,16 @@ class SkillError(ImrError):
 class ConflictError(ImrError):
     """Two operations collided at run time in a way the schedule should have excluded."""
 
+    def __init__(self, message: str, skill: str | None = None) -> None:
+        self.skill = skill
+        super().__init__(message)
+
 
 @dataclass
 class RobotState:
     place: Place = HOME_PLACE
     holding: str | None = None
+    gripper: str | None = None  # the gripper that holds it
     devices_on: set[str] = field(default_factory=set)
 
 
@@ -164,7 +169,8 @@ class World:
             if now["location"] != before["location"]:
                 where = now["location"]
                 where = f"held by {where[6:]}" if where.startswith("robot:") else where
-                facts.append(Fact(wid, "at", where))
+                held = where.startswith("held by ")
+                facts.append(Fact(wid, "held by" if held else "at", where.removeprefix("held by ")))
             facts += [Fact(wid, "is", s) for s in now["states"] if s not in before["states"]]
         return sorted(facts, key=lambda f: (f.workpiece, f.kind, f.value))
 

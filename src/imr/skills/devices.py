@@ -48,7 +48,7 @@ def _photograph(
             hint = (
                 f"; {robot.id!r} has a handheld camera but is at {state.place}, not at "
                 f"the Photo_Point of {machine.id!r}"
-                if handheld
+                if handheld and not at_photo_point
                 else ""
             )
             raise SkillError(SKILL, f"{machine.id!r} has no mounted camera{hint}")
@@ -62,7 +62,9 @@ def _photograph(
 
 def _grasp(world: World, robot: Robot, state: RobotState, device: str, machine: Machine) -> None:
     if state.holding is not None:
-        raise SkillError(SKILL, f"the {device} of {robot.id!r} already holds {state.holding}")
+        raise SkillError(
+            SKILL, f"the {state.gripper} of {robot.id!r} already holds {state.holding}"
+        )
     spot = state.place.spot
     if state.place.machine is None or not spot.startswith("pick:"):
         raise SkillError(
@@ -76,14 +78,15 @@ def _grasp(world: World, robot: Robot, state: RobotState, device: str, machine: 
             SKILL, f"the picking point is on {state.place.machine!r}, not {machine.id!r}"
         )
     workpiece_on(world, SKILL, workpiece, machine.id)
-    state.holding = workpiece
+    state.holding, state.gripper = workpiece, device
     world.workpieces[workpiece].location = f"robot:{robot.id}"
     world.record(SKILL, robot.id, f"{device} grasps {workpiece} on {machine.id!r}")
 
 
 def _release(world: World, robot: Robot, state: RobotState, device: str, machine: Machine) -> None:
-    if state.holding is None:
-        raise SkillError(SKILL, f"the {device} of {robot.id!r} holds nothing to release")
+    if state.holding is None or state.gripper != device:
+        other = f" (its {state.gripper} holds {state.holding})" if state.holding else ""
+        raise SkillError(SKILL, f"the {device} of {robot.id!r} holds nothing to release{other}")
     if state.place != Place(machine.id, "Place_Point"):
         raise SkillError(
             SKILL,
@@ -95,7 +98,7 @@ def _release(world: World, robot: Robot, state: RobotState, device: str, machine
     if world.is_full(machine.id):
         held = ", ".join(world.contents(machine.id))
         raise SkillError(SKILL, f"{machine.id!r} is full (capacity {machine.capacity}: {held})")
-    workpiece, state.holding = state.holding, None
+    workpiece, state.holding, state.gripper = state.holding, None, None
     world.workpieces[workpiece].location = machine.id
     world.record(SKILL, robot.id, f"{device} places {workpiece} on {machine.id!r}")
 

@@ -25,9 +25,13 @@ def _destination(skill: str, robot: str, target: Any) -> Place:
         if target.robot != robot:
             raise SkillError(skill, f"the point was converted for {target.robot!r}, not {robot!r}")
         return Place(target.machine, target.name)
-    if isinstance(target, Target) and target.kind != "boundary":
+    if isinstance(target, Target) and target.kind == "boundary":
+        raise SkillError(skill, "a boundary is not a target: use compute_trajectory first")
+    if isinstance(target, Target):
         if target.robot is not None and target.robot != robot:
-            raise SkillError(skill, f"the {target.kind} was computed for {target.robot!r}")
+            raise SkillError(
+                skill, f"the {target.place} was computed for {target.robot!r}, not {robot!r}"
+            )
         return target.place
     raise SkillError(
         skill,

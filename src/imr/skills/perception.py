@@ -7,6 +7,7 @@ for beveling; `compute_assembly_pose` for assembly.
 
 from __future__ import annotations
 
+import reprlib
 from typing import Any
 
 from imr.simulator.values import Detection, Image, Target
@@ -16,6 +17,9 @@ from imr.skills.common import must_reach, robot_arg, typed_arg, workpiece_on
 
 def _in_image(skill: str, image: Any, workpiece_name: Any) -> Image:
     img = typed_arg(skill, "image", image, Image, "control_device(robot, 'camera', 'on', machine)")
+    if not isinstance(workpiece_name, str):
+        got = reprlib.repr(workpiece_name)
+        raise SkillError(skill, f"workpiece_name must be a workpiece's name (a string), not {got}")
     if workpiece_name not in img.workpieces:
         shown = ", ".join(sorted(img.workpieces)) or "no workpiece"
         raise SkillError(

@@ -25,9 +25,9 @@ def _process(
     r, state = robot_arg(world, skill, robot)
     t = typed_arg(skill, kind, target, Target, made_by)
     if t.kind != kind:
-        raise SkillError(skill, f"argument must come from {made_by}, not be a {t.kind}")
+        raise SkillError(skill, f"the argument must come from {made_by}, not be the {t.place}")
     if t.robot is not None and t.robot != r.id:
-        raise SkillError(skill, f"the {kind} was computed for {t.robot!r}, not {r.id!r}")
+        raise SkillError(skill, f"the {t.place} was computed for {t.robot!r}, not {r.id!r}")
     if not any(tool.value in state.devices_on for tool in tools):
         names = " or ".join(tool.value for tool in tools)
         raise SkillError(skill, f"the {names} of {r.id!r} is not on")
@@ -44,11 +44,21 @@ def _process(
         if holder is not None and holder != world.operation:
             raise ConflictError(
                 f"{machine.id!r} serves one operation at a time but {holder} is still "
-                f"processing on it when {world.operation} starts"
+                f"processing on it when {world.operation} starts",
+                skill=skill,
             )
         if world.operation is not None:
             world.busy[machine.id] = world.operation
     return t
+
+
+def _part_in_place(world: World, skill: str, part: str, t: Target, role: str) -> None:
+    where = world.workpieces[part].location
+    if where != t.machine:
+        now = f"held by {where[6:]!r}" if where.startswith("robot:") else f"on {where!r}"
+        raise SkillError(
+            skill, f"{part} ({role} for {t.workpiece}) is not on {t.machine!r} yet; it is {now}"
+        )
 
 
 def _finish(world: World, skill: str, robot: str, t: Target, op_type: OperationType) -> None:
@@ -76,7 +86,7 @@ def weld_along_seam(world: World, robot: Any, seam: Any) -> None:
     t = _process(world, skill, robot, seam, "seam", "detect_weld_seam", op, (Device.WELDING_GUN,))
     mate = world.scene.workpieces_by_id[t.workpiece].assemble_onto
     if mate is not None:
-        workpiece_on(world, skill, mate, t.machine)
+        _part_in_place(world, skill, mate, t, "the part it is welded to")
     _finish(world, skill, robot, t, op)
 
 
@@ -93,5 +103,5 @@ def insert_part(world: World, robot: Any, pose: Any) -> None:
     tools = (Device.SCREWDRIVER, Device.ASSEMBLY_TOOL)
     t = _process(world, skill, robot, pose, "assembly", "compute_assembly_pose", op, tools)
     if t.base is not None:
-        workpiece_on(world, skill, t.base, t.machine)
+        _part_in_place(world, skill, t.base, t, "its base")
     _finish(world, skill, robot, t, op)
