@@ -303,3 +303,49 @@ def test_the_sandbox_still_runs_a_correct_program_after_the_attacks() -> None:
     result = execute(scene, f, program, FAST)
     assert result.executable, result.error and result.error.sentence()
     assert result.status
+
+
+def _polishing_source() -> str:
+    return example_file("polishing", "program.py").read_text()
+
+
+def test_a_skill_called_outside_any_operation_is_refused() -> None:
+    scene, f = _cell()
+    source = (
+        _polishing_source()
+        + '\nwarmup = control_device("Robot 2", "polishing_tool", "on", "Polishing table 1")\n'
+    )
+    result = execute(scene, f, source)
+    assert result.error is not None and result.error.kind is ErrorKind.STRUCTURE
+    assert "constants" in result.error.message
+
+
+def test_top_level_constants_are_allowed() -> None:
+    scene, f = _cell()
+    result = execute(scene, f, "SPEED = 0.5\n" + _polishing_source())
+    assert result.executable, result.error
+
+
+def test_assigning_to_an_attribute_is_rejected_statically() -> None:
+    violations = check_program("def f(m):\n    m['Points'].get = print\n", SKILLS)
+    assert [str(v) for v in violations] == [
+        "line 2: attribute access '.get' is not allowed (only calls of append, extend, get, "
+        "index, items, keys, values)"
+    ]
+
+
+def test_long_error_messages_are_capped() -> None:
+    scene, f = _cell()
+    source = _polishing_source().replace(
+        "    transport_1(workpiece, machine_1, machine_2, robot)",
+        "    {}['x' * 100000]\n    transport_1(workpiece, machine_1, machine_2, robot)",
+        1,
+    )
+    result = execute(scene, f, source)
+    assert result.error is not None and result.error.kind is ErrorKind.RUNTIME
+    assert len(result.error.message) < 2_100 and result.error.message.endswith("[...]")
+
+
+def test_a_job_that_cannot_be_sent_is_a_clean_sandbox_error() -> None:
+    result = run_job({"scene": object()}, Limits())
+    assert result["error"]["kind"] == "sandbox"

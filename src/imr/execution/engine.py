@@ -80,7 +80,8 @@ def _split(tree: ast.Module) -> tuple[ast.Module, list[ast.Call]]:
             continue  # a docstring
         else:
             raise ProgramFault(
-                "top-level statements must be function definitions or calls", stmt.lineno
+                "top-level statements must be function definitions, function calls or constants",
+                stmt.lineno,
             )
     return ast.Module(body=defs, type_ignores=[]), calls
 
