@@ -3,6 +3,9 @@ builds programs that run (Exe = 1) and do what the plan says (GCR = 1) without a
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import pytest
 
 from imr.errors import ProgramFormatError
@@ -16,6 +19,7 @@ from imr.process_tree import default_tree
 from imr.programs import generate_program, parse_program, render_program
 from imr.scene import Scene, load_scene
 from imr.solvers import solve
+from tests.conftest import DATA
 
 
 @pytest.fixture(scope="module")
@@ -116,3 +120,30 @@ def test_malformed_programs_are_reported_with_their_place(source: str, message: 
     with pytest.raises(ProgramFormatError) as info:
         parse_program(source)
     assert any(str(p).startswith(message) for p in info.value.problems), info.value.problems
+
+
+CASES = sorted(p.parent for p in (DATA / "programs").glob("*/expected_status.json"))
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+def test_the_deterministic_program_reaches_each_cases_expected_status(case: Path) -> None:
+    """Exe = 1 and GCR = 1 without any model, for every hand-made case in tests/data: each
+    operation type, both cameras, both grippers, both assembly tools."""
+    scene = load_scene(case / "scene.json")
+    plan = load_plan(case / "plan.json", scene)
+    graph = build_graph(scene, plan)
+    result = solve(graph, "fifo")
+    assert result.schedule is not None
+    f = orient(graph, result.schedule)
+    source = render_program(generate_program(scene, plan, f.schedule.allocation, default_tree()))
+    run = execute(scene, f, source)
+    assert run.executable, run.error
+    assert sorted(run.status) == sorted(json.loads((case / "expected_status.json").read_text()))
+
+
+def test_there_are_cases_for_every_operation_type() -> None:
+    kinds = set()
+    for case in CASES:
+        scene = load_scene(case / "scene.json")
+        kinds |= {op.type.value for op in load_plan(case / "plan.json", scene).operations}
+    assert kinds == {"transport", "polish", "weld", "bevel", "assemble"}
