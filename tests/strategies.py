@@ -18,7 +18,7 @@ from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.build import allocate
 from imr.plan import TaskPlan, capable_robots, check_plan
 from imr.scene import Scene, check_scene
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 
 MACHINES = ["Pallet", "Table A", "Table B", "Belt"]
 PROCESS = {"Table A": "polish", "Table B": "weld"}

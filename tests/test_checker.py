@@ -11,7 +11,7 @@ from imr.examples import example_file
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.plan import load_plan
 from imr.scene import load_scene
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 
 # The FIFO schedule of the paper's example: (op, start, robot); every duration is 1.
 PAPER = [

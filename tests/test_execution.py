@@ -28,7 +28,7 @@ from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.plan import TaskPlan, load_plan
 from imr.sandbox import check_program
 from imr.scene import Scene, load_scene
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 from imr.skills import SKILLS
 from imr.solvers import solve
 from imr.vocabulary import OperationType

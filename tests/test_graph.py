@@ -16,7 +16,7 @@ from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
 from imr.graph.schedule_graph import left_shift, orient
 from imr.plan import TaskPlan, load_plan
 from imr.scene import Scene, load_scene
-from imr.schedule import Schedule
+from imr.schedules import Schedule
 from imr.solvers import solve
 from tests.strategies import graphs
 

@@ -12,7 +12,7 @@ from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.schedule_graph import orient
 from imr.plan import load_plan
 from imr.scene import load_scene
-from imr.schedule import robot_timeline
+from imr.schedules import robot_timeline
 from imr.solvers import SOLVERS, SolverOptions, SolveStatus, get_solver, solve
 from tests.strategies import brute_force_optimum, graphs
 

@@ -13,7 +13,7 @@ from collections import defaultdict
 from collections.abc import Iterable
 
 from imr.graph.model import SOURCE, TERMINAL, DisjunctiveGraph
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 
 FOREVER = float("inf")
 

@@ -18,7 +18,7 @@ import networkx as nx
 from imr.errors import InternalError
 from imr.graph.build import allocate
 from imr.graph.model import SOURCE, TERMINAL, Arc, ArcKind, DisjunctiveGraph
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 
 
 @dataclass(frozen=True)

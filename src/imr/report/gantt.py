@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 
 from imr.errors import UserError
 from imr.graph.model import DisjunctiveGraph
-from imr.schedule import Schedule
+from imr.schedules import Schedule
 
 
 def check_format(path: str | Path) -> None:

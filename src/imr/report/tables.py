@@ -6,7 +6,7 @@ from __future__ import annotations
 from rich.table import Table
 
 from imr.graph.schedule_graph import ScheduleGraph
-from imr.schedule import FINISH, WAIT, robot_timeline
+from imr.schedules import FINISH, WAIT, robot_timeline
 from imr.solvers.base import SolveResult
 
 

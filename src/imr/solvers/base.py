@@ -7,7 +7,7 @@ from enum import StrEnum
 from typing import Any, Protocol
 
 from imr.graph.model import DisjunctiveGraph
-from imr.schedule import Schedule
+from imr.schedules import Schedule
 
 
 class SolveStatus(StrEnum):

@@ -17,7 +17,7 @@ from ortools.sat.python import cp_model
 
 from imr.graph.model import SOURCE, TERMINAL, DisjunctiveGraph
 from imr.graph.schedule_graph import left_shift
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolverOptions, SolveStatus
 from imr.solvers.fifo import FifoSolver
 

@@ -13,7 +13,7 @@ import time
 from collections import defaultdict
 
 from imr.graph.model import DisjunctiveGraph, Node, Stay
-from imr.schedule import Schedule, Slot
+from imr.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolverOptions, SolveStatus
 from imr.solvers.bounds import lower_bound
 
