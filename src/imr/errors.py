@@ -84,6 +84,11 @@ class InstanceFormatError(InputError):
     kind = "job-shop instance"
 
 
+class InstructionError(UserError):
+    """The instruction cannot be turned into a plan: words a planner could not place, or a
+    workpiece or machine the scene does not have. The message says which."""
+
+
 class UnknownNameError(UserError, KeyError):
     """A registry was asked for a name it does not have."""
 
