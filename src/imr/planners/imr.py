@@ -1,0 +1,103 @@
+"""The paper's task planner (Section IV-A): one LLM call with general rules and chain of
+thought, no few-shot examples, producing O, A and Q together.
+
+The answer is validated against the scene (`imr.plan.check_plan`); unreachable machines,
+missing devices, cycles and wrong start locations go back to the model, for a bounded
+number of repair rounds. Prompts live in `prompts/`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import Field, ValidationError
+
+from imr.errors import ModelError
+from imr.jsonio import problems_from_validation
+from imr.llm import LLM, Message, ParseError, extract_json
+from imr.llm.prompts import render_prompt
+from imr.plan.models import TaskPlan
+from imr.plan.validate import check_plan
+from imr.planners.base import PlanResult
+from imr.scene.models import Scene
+from imr.vocabulary import REQUIRED_DEVICES
+
+PROMPTS = "imr.planners"
+
+
+class PlannerAnswer(TaskPlan):
+    """What the model is asked for: its reasoning, then the plan."""
+
+    reasoning: str = Field(default="", description="Step-by-step reasoning, written first.")
+
+
+def _device_rules() -> str:
+    return "\n".join(
+        f"   - {kind.value}: {' or '.join(sorted(d.value for d in devices))}"
+        for kind, devices in REQUIRED_DEVICES.items()
+    )
+
+
+def _schema() -> dict[str, Any]:
+    schema = PlannerAnswer.model_json_schema()
+    order = ["reasoning", "operations", "allocations", "precedence"]
+    schema["properties"] = {k: schema["properties"][k] for k in order}
+    return schema
+
+
+class ImrPlanner:
+    name = "imr"
+
+    def __init__(self, llm: LLM, repair_rounds: int = 2) -> None:
+        self.llm = llm
+        self.repair_rounds = repair_rounds
+
+    def messages(self, scene: Scene, instruction: str) -> list[Message]:
+        return [
+            {
+                "role": "system",
+                "content": render_prompt(PROMPTS, "imr_system", devices=_device_rules()),
+            },
+            {
+                "role": "user",
+                "content": render_prompt(
+                    PROMPTS, "imr_user", scene=scene.model_dump_json(), instruction=instruction
+                ),
+            },
+        ]
+
+    def plan(self, scene: Scene, instruction: str) -> PlanResult:
+        messages = self.messages(scene, instruction)
+        problems: list[str] = []
+        for attempt in range(1, self.repair_rounds + 2):
+            answer = self.llm.complete(messages, schema=_schema(), stage="plan").text
+            plan, problems = _read(answer, scene)
+            if plan is not None:
+                return PlanResult(self.name, plan, attempts=attempt)
+            listed = "\n".join(f"- {p}" for p in problems)
+            messages = [
+                *messages,
+                {"role": "assistant", "content": answer},
+                {"role": "user", "content": render_prompt(PROMPTS, "repair", problems=listed)},
+            ]
+        shown = "; ".join(problems[:5]) + (
+            f" (and {len(problems) - 5} more)" if len(problems) > 5 else ""
+        )
+        raise ModelError(
+            f"the model's plan was still invalid after {self.repair_rounds} repair round(s): "
+            + shown
+        )
+
+
+def _read(answer: str, scene: Scene) -> tuple[TaskPlan | None, list[str]]:
+    try:
+        data = extract_json(answer)
+    except ParseError as exc:
+        return None, [str(exc)]
+    try:
+        parsed = PlannerAnswer.model_validate(data)
+    except ValidationError as exc:
+        return None, [str(p) for p in problems_from_validation(exc, PlannerAnswer)]
+    plan = TaskPlan.model_validate(parsed.model_dump(exclude={"reasoning"}))
+    problems = [str(p) for p in check_plan(scene, plan)]
+    return (None, problems) if problems else (plan, [])
