@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from imr.cli import execution, inputs, program, scheduling, tree  # noqa: F401 (registers commands)
+from imr.cli import execution, inputs, program, run, scheduling, tree  # noqa: F401 (registers commands)
 from imr.cli.app import app
 
 

@@ -1,0 +1,59 @@
+"""The pipeline's stages as plain functions, for use from Python (see `imr.__init__`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from imr.execution import ExecutionResult
+from imr.execution import execute as _execute
+from imr.graph import build_graph
+from imr.graph.schedule_graph import ScheduleGraph, orient
+from imr.llm import LLM
+from imr.pipeline import NoScheduleError, RunOptions, RunResult
+from imr.pipeline import run as _run
+from imr.plan.models import TaskPlan
+from imr.planners import PlanResult, get_planner
+from imr.process_tree import ProcessTree
+from imr.programs.generators import GenerationInputs, generate
+from imr.scene.models import Scene
+from imr.solvers import SolveResult, SolverOptions, solve
+
+
+def plan_task(
+    scene: Scene, instruction: str, planner: str = "auto", llm: LLM | None = None
+) -> PlanResult:
+    """H = (O, A, Q) for an instruction, validated against the scene."""
+    return get_planner(planner, llm).plan(scene, instruction)
+
+
+def schedule(
+    scene: Scene, plan: TaskPlan, solver: str = "fifo", time_limit: float = 10.0, workers: int = 2
+) -> tuple[SolveResult, ScheduleGraph]:
+    """The checked schedule and the schedule graph F (robots chosen if the plan has none)."""
+    graph = build_graph(scene, plan)
+    result = solve(graph, solver, SolverOptions(time_limit, workers))
+    if result.schedule is None:
+        raise NoScheduleError(f"no schedule ({result.status.value}): {result.message}")
+    return result, orient(graph, result.schedule)
+
+
+def generate_program(
+    scene: Scene,
+    plan: TaskPlan,
+    f: ScheduleGraph,
+    generator: str = "tree",
+    llm: LLM | None = None,
+    tree: ProcessTree | None = None,
+) -> str:
+    """The program P for the plan, as Python source."""
+    return generate(generator, GenerationInputs(scene, plan, f, tree, llm))[1]
+
+
+def execute(scene: Scene, f: ScheduleGraph, program: str) -> ExecutionResult:
+    """Run the program in the simulated cell (in the sandbox), in F's order."""
+    return _execute(scene, f, program)
+
+
+def run(scene: Scene, instruction: str, **options: Any) -> RunResult:
+    """Every stage at once; options as in `imr.pipeline.RunOptions`."""
+    return _run(scene, instruction, RunOptions(**options))

@@ -1,0 +1,149 @@
+"""`imr run`: the main job, scene + instruction in, checked plan, program and execution out."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import Progress, SpinnerColumn, TaskID, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from imr import examples
+from imr.cli.app import EXIT_INPUT, EXIT_INTERNAL, EXIT_NO_SCHEDULE, app, err, friendly, out
+from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, OfflineOpt, llm_config
+from imr.cli.scheduling import ExampleOpt, SolverName, SolverOpt
+from imr.errors import InternalError, UserError
+from imr.llm import OpenAIBackend
+from imr.pipeline import NoScheduleError, RunOptions, RunResult, run
+from imr.planners import PLANNERS
+from imr.process_tree import load_tree
+from imr.programs.generators import GENERATORS
+from imr.report.tables import timeline_table
+from imr.scene import load_scene
+
+OFFLINE_NOTE = (
+    " (the offline default; configure an LLM with --model or IMR_LLM_MODEL for the imr planner)"
+)
+
+
+def _plan_table(result: RunResult) -> Table:
+    table = Table(title=f"Plan ({result.planned.planner if result.planned else '?'} planner)")
+    for col in ("operation", "type", "workpiece", "machine 1", "machine 2", "robot"):
+        table.add_column(col)
+    plan = result.final_plan
+    robots = {a.operation: a.robot for a in plan.allocations} if plan else {}
+    for op in plan.operations if plan else []:
+        table.add_row(
+            op.id,
+            op.type.value,
+            op.workpiece,
+            op.machine_1,
+            op.machine_2 or "",
+            robots.get(op.id, ""),
+        )
+    return table
+
+
+def _outcome(result: RunResult) -> None:
+    s = result.summary()
+    if result.planned is not None:
+        offline = "" if result.options.llm else OFFLINE_NOTE
+        out.print(f"planner: {result.planned.planner}{offline}")
+        for note in result.planned.notes:
+            out.print(f"  note: {note}")
+    if result.solved is not None and result.solved.schedule is not None:
+        how = f"{s['schedule_status']}, {result.options.solver}"
+        out.print(f"schedule: makespan {s['makespan']} steps ({how})")
+    if result.execution is not None:
+        out.print(f"executable: {'yes' if result.execution.executable else 'no'}")
+        missed = f"; missed: {'; '.join(result.missed)}" if result.missed else ""
+        out.print(f"goal reached: {len(result.reached)}/{len(result.goal)}{missed}")
+    timings = ", ".join(f"{k} {v:.2f} s" for k, v in result.timings.items())
+    out.print(f"timings: {timings}")
+    if result.options.llm is not None:
+        usage = result.options.llm.usage.to_json()
+        calls = sum(u["calls"] for u in usage.values())
+        tokens = sum(u["prompt_tokens"] + u["completion_tokens"] for u in usage.values())
+        cached = sum(u["cached"] for u in usage.values())
+        out.print(f"LLM: {calls} calls, {tokens} tokens, {cached} cached")
+
+
+def _fail(result: RunResult) -> None:
+    error = result.error
+    if error is not None:
+        err.print(f"error: {result.failed_stage}: {error}", markup=False)
+        code = EXIT_INPUT
+        if isinstance(error, NoScheduleError):
+            code = EXIT_NO_SCHEDULE
+        elif isinstance(error, InternalError):
+            code = EXIT_INTERNAL
+        raise typer.Exit(code)
+    if result.execution is not None and result.execution.error is not None:
+        err.print(f"error: program: {result.execution.error.sentence()}", markup=False)
+        raise typer.Exit(EXIT_INPUT)
+    if result.missed:
+        err.print(f"error: the program did not reach: {'; '.join(result.missed)}", markup=False)
+        raise typer.Exit(EXIT_INPUT)
+
+
+@app.command("run")
+@friendly
+def run_command(
+    scene: Annotated[
+        Path | None, typer.Argument(help="Scene JSON file.", show_default=False)
+    ] = None,
+    instruction: Annotated[
+        str | None, typer.Argument(help="What to do, in plain words.", show_default=False)
+    ] = None,
+    example: ExampleOpt = None,
+    planner: Annotated[str, typer.Option(help=f"One of: {', '.join(PLANNERS)}.")] = "auto",
+    solver: SolverOpt = SolverName["fifo"],
+    generator: Annotated[str, typer.Option(help=f"One of: {', '.join(GENERATORS)}.")] = "tree",
+    tree: Annotated[Path | None, typer.Option(help="Process tree JSON (default: bundled).")] = None,
+    time_limit: Annotated[float, typer.Option(help="Solver time limit in seconds.")] = 10.0,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="Write the run's files here.")
+    ] = None,
+    model: ModelOpt = None,
+    base_url: BaseUrlOpt = None,
+    cache: CacheOpt = None,
+    offline: OfflineOpt = False,
+) -> None:
+    """Plan, schedule, generate the program, run it in the simulator and check the result."""
+    if example is not None:
+        scene = scene or examples.example_file(example, "scene.json")
+        instruction = (
+            instruction or examples.example_file(example, "instruction.txt").read_text().strip()
+        )
+    if scene is None or not instruction:
+        raise UserError('give SCENE and "INSTRUCTION", or --example NAME (see `imr examples`)')
+    loaded = load_scene(scene)
+    config = llm_config(model, base_url, cache, offline)
+    options = RunOptions(
+        planner=planner, solver=solver.value, generator=generator, time_limit=time_limit,
+        llm=OpenAIBackend(config) if config.configured else None,
+        tree=load_tree(tree) if tree else None,
+    )  # fmt: skip
+    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
+                  console=err, transient=not err.is_terminal) as bar:  # fmt: skip
+        tasks: dict[str, TaskID] = {}
+
+        def progress(stage: str, event: str) -> None:
+            if event == "start":
+                tasks[stage] = bar.add_task(stage, total=1)
+            else:
+                bar.update(tasks[stage], completed=1)
+
+        result = run(loaded, instruction, options, progress)
+    if result.planned is not None:
+        out.print(_plan_table(result))
+    if result.f is not None:
+        out.print(timeline_table(result.f))
+    _outcome(result)
+    if out_dir is not None:
+        from imr.report.run_files import write_run
+
+        written = write_run(result, out_dir)
+        out.print(f"wrote {len(written)} files to {out_dir}")
+    _fail(result)

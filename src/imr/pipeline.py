@@ -1,0 +1,172 @@
+"""The whole job, stage by stage: plan -> graph -> schedule -> program -> execution ->
+check. Each stage is one small function; `run` strings them together, times them, and
+reports progress through a callback so the CLI can show it."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager, suppress
+from dataclasses import dataclass, field
+from typing import Any
+
+from imr.errors import ImrError
+from imr.execution import ExecutionResult, execute
+from imr.graph import DisjunctiveGraph, build_graph
+from imr.graph.schedule_graph import ScheduleGraph, orient
+from imr.llm import LLM
+from imr.plan.effects import plan_effects
+from imr.plan.models import Allocation, TaskPlan
+from imr.planners import PlanResult, get_planner
+from imr.process_tree import ProcessTree
+from imr.programs.generators import GenerationInputs, generate
+from imr.scene.models import Scene
+from imr.solvers import SolveResult, SolverOptions, solve
+
+STAGES = ("plan", "graph", "schedule", "program", "execute")
+
+
+class NoScheduleError(ImrError):
+    """The solver found no schedule for the plan (proven infeasible, or none in time)."""
+
+
+@dataclass
+class RunOptions:
+    planner: str = "auto"
+    solver: str = "fifo"
+    generator: str = "tree"
+    time_limit: float = 10.0
+    workers: int = 2
+    llm: LLM | None = None
+    tree: ProcessTree | None = None
+    repair_rounds: int = 2
+
+
+@dataclass
+class RunResult:
+    scene: Scene
+    instruction: str
+    options: RunOptions
+    planned: PlanResult | None = None
+    graph: DisjunctiveGraph | None = None
+    solved: SolveResult | None = None
+    f: ScheduleGraph | None = None
+    program: str | None = None
+    execution: ExecutionResult | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    error: ImrError | None = None  # why the run stopped early, if it did
+    failed_stage: str | None = None
+
+    @property
+    def goal(self) -> list[str]:
+        return [] if self.planned is None else plan_effects(self.scene, self.planned.plan)
+
+    @property
+    def reached(self) -> list[str]:
+        status = set(self.execution.status) if self.execution else set()
+        return [g for g in self.goal if g in status]
+
+    @property
+    def missed(self) -> list[str]:
+        return [g for g in self.goal if g not in set(self.reached)]
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None and bool(
+            self.execution and self.execution.executable and not self.missed
+        )
+
+    @property
+    def final_plan(self) -> TaskPlan | None:
+        """The plan with the allocation the schedule used (flexible plans get theirs here)."""
+        if self.planned is None or self.f is None:
+            return None if self.planned is None else self.planned.plan
+        allocation = self.f.schedule.allocation
+        return self.planned.plan.model_copy(
+            update={
+                "allocations": [
+                    Allocation(operation=op.id, robot=allocation[op.id])
+                    for op in self.planned.plan.operations
+                ]
+            }
+        )
+
+    def summary(self) -> dict[str, Any]:
+        usage = self.options.llm.usage.to_json() if self.options.llm is not None else {}
+        return {
+            "instruction": self.instruction,
+            "scene": self.scene.name,
+            "planner": self.planned.planner if self.planned else None,
+            "planner_notes": list(self.planned.notes) if self.planned else [],
+            "solver": self.options.solver,
+            "generator": self.options.generator,
+            "operations": len(self.planned.plan.operations) if self.planned else 0,
+            "makespan": self.solved.makespan if self.solved else None,
+            "schedule_status": self.solved.status.value if self.solved else None,
+            "executable": bool(self.execution and self.execution.executable),
+            "goal": self.goal,
+            "reached": self.reached,
+            "missed": self.missed,
+            "ok": self.ok,
+            "failed_stage": self.failed_stage,
+            "error": None if self.error is None else str(self.error),
+            "timings_s": {k: round(v, 4) for k, v in self.timings.items()},
+            "llm_usage": usage,
+        }
+
+
+Progress = Callable[[str, str], None]  # (stage, "start" | "done")
+
+
+@contextmanager
+def _stage(result: RunResult, name: str, progress: Progress | None) -> Iterator[None]:
+    if progress:
+        progress(name, "start")
+    began = time.perf_counter()
+    try:
+        yield
+    except ImrError as exc:
+        result.error, result.failed_stage = exc, name
+        raise
+    finally:
+        result.timings[name] = time.perf_counter() - began
+        if progress:
+            progress(name, "done")
+
+
+def run(
+    scene: Scene,
+    instruction: str,
+    options: RunOptions | None = None,
+    progress: Progress | None = None,
+) -> RunResult:
+    """Run every stage. A stage that fails leaves its error in `result.error` (and the
+    stages before it their results), so that what was done can still be written out."""
+    result = RunResult(scene, instruction, options or RunOptions())
+    with suppress(ImrError):  # recorded in result.error by _stage
+        _run_stages(result, progress)
+    return result
+
+
+def _run_stages(result: RunResult, progress: Progress | None) -> None:
+    scene, instruction, opts = result.scene, result.instruction, result.options
+    with _stage(result, "plan", progress):
+        result.planned = get_planner(opts.planner, opts.llm).plan(scene, instruction)
+    with _stage(result, "graph", progress):
+        result.graph = build_graph(scene, result.planned.plan)
+    with _stage(result, "schedule", progress):
+        result.solved = solve(
+            result.graph, opts.solver, SolverOptions(opts.time_limit, opts.workers)
+        )
+        if result.solved.schedule is None:
+            raise NoScheduleError(
+                f"no schedule for the plan ({result.solved.status.value}): {result.solved.message}"
+            )
+        result.f = orient(result.graph, result.solved.schedule)
+    with _stage(result, "program", progress):
+        inputs = GenerationInputs(
+            scene, result.planned.plan, result.f, opts.tree, opts.llm, opts.repair_rounds
+        )
+        result.program = generate(opts.generator, inputs)[1]
+    with _stage(result, "execute", progress):
+        result.execution = execute(scene, result.f, result.program)

@@ -1,0 +1,66 @@
+"""The files a run leaves behind, each loadable on its own: plan.json (with the robots the
+schedule used), graph.json and graph.dot (G), schedule.json, schedule_graph.dot (F),
+gantt.png, program.py, trace.json, status.json and summary.json."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
+from imr.pipeline import RunResult
+from imr.report.gantt import write_gantt
+
+
+def _dump(path: Path, data: Any) -> Path:
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    return path
+
+
+def schedule_rows(result: RunResult) -> list[dict[str, Any]]:
+    assert result.f is not None
+    rows = []
+    for slot in result.f.schedule.slots:
+        n = result.f.graph.by_id[slot.op]
+        rows.append({"operation": n.id, "type": n.type, "workpiece": n.workpiece,
+                     "machine_1": n.machine_1, "machine_2": n.machine_2, "robot": slot.robot,
+                     "start": slot.start, "end": slot.end})  # fmt: skip
+    return rows
+
+
+def write_run(result: RunResult, out: Path) -> list[Path]:
+    """Write what the run produced (as far as it got) and return the paths."""
+    out.mkdir(parents=True, exist_ok=True)
+    written = [_dump(out / "summary.json", result.summary())]
+    (out / "instruction.txt").write_text(result.instruction + "\n", encoding="utf-8")
+    written.append(_dump(out / "scene.json", result.scene.model_dump(mode="json")))
+    plan = result.final_plan
+    if plan is not None:
+        written.append(_dump(out / "plan.json", plan.model_dump(mode="json")))
+    if result.graph is not None:
+        written.append(_dump(out / "graph.json", graph_to_json(result.graph, result.f)))
+        (out / "graph.dot").write_text(_graph_dot(result), encoding="utf-8")
+        written.append(out / "graph.dot")
+    if result.solved is not None and result.f is not None:
+        schedule = result.solved.to_json() | {"schedule": schedule_rows(result)}
+        written.append(_dump(out / "schedule.json", schedule))
+        (out / "schedule_graph.dot").write_text(schedule_graph_to_dot(result.f), encoding="utf-8")
+        written.append(out / "schedule_graph.dot")
+        written.append(write_gantt(result.f.graph, result.f.schedule, out / "gantt.png"))
+    if result.program is not None:
+        (out / "program.py").write_text(result.program, encoding="utf-8")
+        written.append(out / "program.py")
+    if result.execution is not None:
+        execution = result.execution.model_dump(mode="json")
+        written.append(_dump(out / "trace.json", execution["trace"]))
+        status = {"status": execution["status"], "goal": result.goal, "reached": result.reached,
+                  "missed": result.missed, "executable": execution["executable"],
+                  "error": execution["error"], "final_state": execution["final_state"]}  # fmt: skip
+        written.append(_dump(out / "status.json", status))
+    return written
+
+
+def _graph_dot(result: RunResult) -> str:
+    assert result.graph is not None
+    return graph_to_dot(result.graph)

@@ -1,0 +1,126 @@
+"""`imr run` and the Python API: every stage, the files a run writes, clean failures."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+from typer.testing import CliRunner
+
+import imr
+from imr.cli import app
+from imr.examples import example_file
+from imr.graph import build_graph
+from imr.llm import LLMConfig, OpenAIBackend
+from imr.pipeline import RunOptions, run
+from imr.plan import load_plan
+from imr.programs import parse_program
+from imr.scene import load_scene
+from tests.llm_server import ScriptedLLM
+
+SCENE = load_scene(example_file("polishing", "scene.json"))
+INSTRUCTION = example_file("polishing", "instruction.txt").read_text().strip()
+PLAN: dict[str, Any] = json.loads(example_file("polishing", "plan.json").read_text())
+ANSWER = json.dumps({"reasoning": "load, polish, unload each", **PLAN})
+
+
+def llm(server: ScriptedLLM) -> OpenAIBackend:
+    return OpenAIBackend(LLMConfig(model="scripted", base_url=server.url, backoff=0.01))
+
+
+def imr_run(server: ScriptedLLM) -> list[str]:
+    return ["run", "--example", "polishing", "--planner", "imr", "--model", "scripted",
+            "--base-url", server.url]  # fmt: skip
+
+
+def invoke(*args: str) -> Any:
+    return CliRunner().invoke(app, list(args))
+
+
+def test_a_run_with_the_imr_planner_reaches_every_goal(llm_server: ScriptedLLM) -> None:
+    llm_server.add(ANSWER)
+    stages: list[tuple[str, str]] = []
+    result = run(
+        SCENE,
+        INSTRUCTION,
+        RunOptions(planner="imr", llm=llm(llm_server)),
+        lambda s, e: stages.append((s, e)),
+    )
+    assert result.error is None, result.error
+    assert result.ok and result.solved is not None and result.solved.makespan == 6
+    assert result.reached == result.goal and len(result.goal) == 6
+    assert [s for s, e in stages if e == "done"] == [
+        "plan",
+        "graph",
+        "schedule",
+        "program",
+        "execute",
+    ]
+    assert result.summary()["llm_usage"]["plan"]["calls"] == 1
+
+
+def test_the_cli_writes_files_that_load_back(llm_server: ScriptedLLM, tmp_path: Path) -> None:
+    llm_server.add(ANSWER)
+    out = tmp_path / "run"
+    result = invoke(*imr_run(llm_server), "--solver", "cpsat", "--out", str(out))
+    assert result.exit_code == 0, result.stderr
+    assert "goal reached: 6/6" in result.stdout and "Wait O" in result.stdout
+    assert "LLM: 1 calls" in result.stdout
+    names = {p.name for p in out.iterdir()}
+    assert {"plan.json", "graph.json", "graph.dot", "schedule.json", "gantt.png", "program.py",
+            "trace.json", "status.json", "summary.json"} <= names  # fmt: skip
+    plan = load_plan(out / "plan.json", SCENE)
+    assert len(plan.allocations) == 9
+    assert len(build_graph(SCENE, plan).nodes) == 9
+    assert json.loads((out / "schedule.json").read_text())["makespan"] == 6
+    assert len(parse_program((out / "program.py").read_text()).calls) == 9
+    status = json.loads((out / "status.json").read_text())
+    assert status["missed"] == [] and status["executable"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert (
+        summary["ok"]
+        and summary["planner"] == "imr"
+        and set(summary["timings_s"]) >= {"plan", "execute"}
+    )
+    assert json.loads((out / "graph.json").read_text())["schedule_graph"]
+    assert (out / "gantt.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_model_that_keeps_failing_ends_in_one_line(
+    llm_server: ScriptedLLM, tmp_path: Path
+) -> None:
+    llm_server.add("no", "still no", "never")
+    result = invoke(*imr_run(llm_server), "--out", str(tmp_path / "r"))
+    assert result.exit_code == 1
+    lines = result.stderr.strip().splitlines()
+    assert lines[-1].startswith("error: plan: the model's plan was still invalid after 2 repair")
+    assert "Traceback" not in result.stderr + result.stdout
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["failed_stage"] == "plan" and not summary["ok"]
+
+
+def test_a_bad_scene_is_one_clear_line(tmp_path: Path) -> None:
+    bad = tmp_path / "scene.json"
+    bad.write_text('{"robots": [], "machines": []}')
+    result = invoke("run", str(bad), "Polish everything")
+    assert result.exit_code == 1 and "Traceback" not in result.stderr
+    assert result.stderr.startswith(f"error: {bad}: robots: needs at least 1 entry")
+
+
+def test_run_needs_an_instruction() -> None:
+    result = invoke("run", str(example_file("polishing", "scene.json")))
+    assert result.exit_code == 1
+    assert 'give SCENE and "INSTRUCTION"' in result.stderr
+
+
+def test_the_python_api_has_the_same_stages(llm_server: ScriptedLLM) -> None:
+    llm_server.add(ANSWER)
+    planned = imr.plan_task(SCENE, INSTRUCTION, planner="imr", llm=llm(llm_server))
+    solved, f = imr.schedule(SCENE, planned.plan, solver="cpsat")
+    source = imr.generate_program(SCENE, planned.plan, f)
+    outcome = imr.execute(SCENE, f, source)
+    assert solved.makespan == 6 and outcome.executable and len(outcome.status) == 6
+    with pytest.raises(AttributeError):
+        _ = imr.nothing_here  # type: ignore[attr-defined]
