@@ -123,4 +123,4 @@ def test_the_python_api_has_the_same_stages(llm_server: ScriptedLLM) -> None:
     outcome = imr.execute(SCENE, f, source)
     assert solved.makespan == 6 and outcome.executable and len(outcome.status) == 6
     with pytest.raises(AttributeError):
-        _ = imr.nothing_here  # type: ignore[attr-defined]
+        _ = imr.nothing_here
