@@ -62,3 +62,11 @@ def llm_server() -> Iterator[Any]:
 
     with serve() as server:
         yield server
+
+
+@pytest.fixture(autouse=True)
+def isolated_llm_environment(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """No test sees the developer's model settings or shares an LLM response cache."""
+    for name in ("IMR_LLM_MODEL", "OPENAI_BASE_URL", "OPENAI_API_KEY", "IMR_LLM_CACHE"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg-cache"))

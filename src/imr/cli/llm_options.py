@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
@@ -19,18 +20,35 @@ BaseUrlOpt = Annotated[
     ),
 ]
 CacheOpt = Annotated[
-    Path | None, typer.Option("--cache", help="SQLite response cache file.", show_default=False)
+    Path | None,
+    typer.Option(
+        "--cache",
+        help="SQLite response cache (default: IMR_LLM_CACHE or ~/.cache/imr/llm.sqlite).",
+        show_default=False,
+    ),
 ]
+NoCacheOpt = Annotated[bool, typer.Option("--no-cache", help="Do not read or write the cache.")]
 OfflineOpt = Annotated[bool, typer.Option("--offline", help="Answer only from the cache.")]
 
 
 def llm_config(
-    model: str | None, base_url: str | None, cache: Path | None, offline: bool
+    model: str | None,
+    base_url: str | None,
+    cache: Path | None,
+    offline: bool,
+    no_cache: bool = False,
 ) -> LLMConfig:
-    return LLMConfig.from_env(model=model, base_url=base_url, cache=cache, offline=offline or None)
+    config = LLMConfig.from_env(
+        model=model, base_url=base_url, cache=cache, offline=offline or None
+    )
+    return replace(config, cache=None) if no_cache else config
 
 
 def backend(
-    model: str | None, base_url: str | None, cache: Path | None, offline: bool
+    model: str | None,
+    base_url: str | None,
+    cache: Path | None,
+    offline: bool,
+    no_cache: bool = False,
 ) -> OpenAIBackend:
-    return OpenAIBackend(llm_config(model, base_url, cache, offline))
+    return OpenAIBackend(llm_config(model, base_url, cache, offline, no_cache))

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from imr.cli.app import EXIT_INPUT, app, err, friendly, out
-from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, OfflineOpt, backend
+from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, backend
 from imr.cli.scheduling import (
     ExampleOpt,
     PlanArg,
@@ -44,6 +44,7 @@ def program_command(
     base_url: BaseUrlOpt = None,
     cache: CacheOpt = None,
     offline: OfflineOpt = False,
+    no_cache: NoCacheOpt = False,
     rounds: Annotated[int, typer.Option(help="LLM repair rounds.")] = 2,
 ) -> None:
     """Generate the program P for a plan, run it in the simulator, report the outcome."""
@@ -57,7 +58,7 @@ def program_command(
         plan=task_plan,
         f=f,
         tree=load_tree(tree) if tree else None,
-        llm=backend(model, base_url, cache, offline) if generator != "tree" else None,
+        llm=backend(model, base_url, cache, offline, no_cache) if generator != "tree" else None,
         repair_rounds=rounds,
     )
     _, source = generate(generator, inputs)

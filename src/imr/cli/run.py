@@ -11,7 +11,7 @@ from rich.table import Table
 
 from imr import examples
 from imr.cli.app import EXIT_INPUT, EXIT_INTERNAL, EXIT_NO_SCHEDULE, app, err, friendly, out
-from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, OfflineOpt, llm_config
+from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.cli.scheduling import ExampleOpt, SolverName, SolverOpt
 from imr.errors import InternalError, UserError
 from imr.llm import OpenAIBackend
@@ -109,6 +109,7 @@ def run_command(
     base_url: BaseUrlOpt = None,
     cache: CacheOpt = None,
     offline: OfflineOpt = False,
+    no_cache: NoCacheOpt = False,
 ) -> None:
     """Plan, schedule, generate the program, run it in the simulator and check the result."""
     if example is not None:
@@ -119,7 +120,7 @@ def run_command(
     if scene is None or not instruction:
         raise UserError('give SCENE and "INSTRUCTION", or --example NAME (see `imr examples`)')
     loaded = load_scene(scene)
-    config = llm_config(model, base_url, cache, offline)
+    config = llm_config(model, base_url, cache, offline, no_cache)
     options = RunOptions(
         planner=planner, solver=solver.value, generator=generator, time_limit=time_limit,
         llm=OpenAIBackend(config) if config.configured else None,

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from imr.cli.app import app, err, friendly, out
-from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, OfflineOpt, backend
+from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, backend
 from imr.errors import UserError
 from imr.process_tree import default_tree_path, load_tree
 from imr.process_tree.render import rich_tree, tree_to_dot
@@ -59,11 +59,14 @@ def synthesize(
     base_url: BaseUrlOpt = None,
     cache: CacheOpt = None,
     offline: OfflineOpt = False,
+    no_cache: NoCacheOpt = False,
     rounds: Annotated[int, typer.Option(help="Repair rounds after the first answer.")] = 2,
 ) -> None:
     """Ask an LLM to build a tree from example programs; validate it; print it for review."""
     report = synthesize_tree(
-        backend(model, base_url, cache, offline), load_examples(examples_dir), repair_rounds=rounds
+        backend(model, base_url, cache, offline, no_cache),
+        load_examples(examples_dir),
+        repair_rounds=rounds,
     )
     for i, problem in enumerate(report.problems, 1):
         if problem is not None:

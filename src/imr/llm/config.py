@@ -11,6 +11,15 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
+
+
+def default_cache_path() -> Path:
+    if os.environ.get("IMR_LLM_CACHE"):
+        return Path(os.environ["IMR_LLM_CACHE"])
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "imr" / "llm.sqlite"
+
+
 LOCAL_PLACEHOLDER_KEY = "not-needed"  # local servers accept any key
 
 
@@ -28,11 +37,13 @@ class LLMConfig:
 
     @classmethod
     def from_env(cls, **flags: object) -> LLMConfig:
-        """Flags given (not None) override the environment."""
+        """Flags given (not None) override the environment. The response cache is on by
+        default, in `IMR_LLM_CACHE` or `$XDG_CACHE_HOME/imr/llm.sqlite`."""
         env = cls(
             model=os.environ.get("IMR_LLM_MODEL") or None,
             base_url=os.environ.get("OPENAI_BASE_URL") or None,
             api_key=os.environ.get("OPENAI_API_KEY") or None,
+            cache=default_cache_path(),
         )
         given = {k: v for k, v in flags.items() if v is not None}
         return replace(env, **given)  # type: ignore[arg-type]
