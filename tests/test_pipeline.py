@@ -124,3 +124,26 @@ def test_the_python_api_has_the_same_stages(llm_server: ScriptedLLM) -> None:
     assert solved.makespan == 6 and outcome.executable and len(outcome.status) == 6
     with pytest.raises(AttributeError):
         _ = imr.nothing_here
+
+
+def test_a_second_run_is_answered_from_the_cache(llm_server: ScriptedLLM, tmp_path: Path) -> None:
+    llm_server.add(ANSWER)
+    cache = str(tmp_path / "cache.sqlite")
+    first = invoke(*imr_run(llm_server), "--cache", cache)
+    second = invoke(*imr_run(llm_server), "--cache", cache)
+    offline = invoke(*imr_run(llm_server), "--cache", cache, "--offline")
+    assert first.exit_code == second.exit_code == offline.exit_code == 0, second.stderr
+    assert len(llm_server.chat_requests) == 1
+    assert "LLM: 0 calls, 0 tokens, 1 cached" in second.stdout
+
+
+def test_offline_without_a_cached_answer_fails_clearly(
+    llm_server: ScriptedLLM, tmp_path: Path
+) -> None:
+    result = invoke(*imr_run(llm_server), "--cache", str(tmp_path / "empty.sqlite"), "--offline")
+    assert result.exit_code == 1 and llm_server.chat_requests == []
+    assert (
+        result.stderr.strip()
+        .splitlines()[-1]
+        .startswith("error: plan: --offline: no cached answer")
+    )
