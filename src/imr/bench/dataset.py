@@ -56,6 +56,10 @@ class GroundTruth(Strict):
     status: list[str] = Field(min_length=1, description="Status(P_GT), e.g. 'W1 is polished'")
 
     @cached_property
+    def operations_by_id(self) -> dict[str, Operation]:
+        return {op.id: op for op in self.operations}
+
+    @cached_property
     def plan(self) -> TaskPlan:
         return TaskPlan(
             operations=self.operations,
