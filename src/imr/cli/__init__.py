@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
-from imr.cli import execution, inputs, program, run, scheduling, tree  # noqa: F401 (registers commands)
+from imr.cli import (  # noqa: F401 (registers the commands)
+    bench,
+    execution,
+    inputs,
+    program,
+    run,
+    scheduling,
+    tree,
+)
 from imr.cli.app import app
 
 

@@ -1,0 +1,136 @@
+"""`imr bench`: run methods over IMR-Bench; `imr bench list` and `imr bench show TASK`."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from imr.bench import Tier, load_dataset
+from imr.bench.methods import METHODS
+from imr.bench.report import METRICS, PAPER_TABLE_I, TIERS, markdown_table, sr_chart, summarize
+from imr.bench.runner import TaskRecord, run_bench
+from imr.cli.app import app, err, friendly, out
+from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
+from imr.errors import UserError
+
+bench_app = typer.Typer(
+    help="IMR-Bench: run methods, list and show tasks.", invoke_without_command=True
+)
+app.add_typer(bench_app, name="bench")
+
+
+def _summary_table(records: list[TaskRecord]) -> Table:
+    table = Table(title="IMR-Bench (means per tier)")
+    table.add_column("method")
+    for tier in TIERS:
+        for m in METRICS:
+            table.add_column(f"{tier[:3]} {m.upper() if m != 'exe' else 'Exe'}", justify="right")
+    for method, tiers in summarize(records).items():
+        cells = [f"{tiers[t][m]:.2f}" if t in tiers else "-" for t in TIERS for m in METRICS]
+        table.add_row(method, *cells)
+    return table
+
+
+@bench_app.callback()
+@friendly
+def bench(
+    ctx: typer.Context,
+    method: Annotated[
+        list[str] | None,
+        typer.Option("--method", help=f"Repeatable; one of: {', '.join(METHODS)}."),
+    ] = None,
+    tier: Annotated[str, typer.Option(help="single, simple, complex or all.")] = "all",
+    task: Annotated[
+        list[str] | None, typer.Option("--task", help="Only these task ids (repeatable).")
+    ] = None,
+    jobs: Annotated[int, typer.Option(help="Tasks run in parallel.")] = 2,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="Write records, tables and chart here.")
+    ] = None,
+    model: ModelOpt = None,
+    base_url: BaseUrlOpt = None,
+    cache: CacheOpt = None,
+    offline: OfflineOpt = False,
+    no_cache: NoCacheOpt = False,
+) -> None:
+    """Run methods over the benchmark (default: symbolic on every task)."""
+    if ctx.invoked_subcommand is not None:
+        return
+    dataset = load_dataset()
+    if tier not in ("all", *TIERS):
+        raise UserError(f"unknown tier {tier!r}; choose one of: all, {', '.join(TIERS)}")
+    tasks = (
+        [dataset.task(t) for t in task]
+        if task
+        else dataset.tier(None if tier == "all" else Tier(tier))
+    )
+    methods = method or ["symbolic"]
+    config = llm_config(model, base_url, cache, offline, no_cache)
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+    )
+    with Progress(*columns, console=err, transient=not err.is_terminal) as bar:
+        progress = bar.add_task("benchmark", total=len(tasks) * len(methods))
+        records = run_bench(dataset, methods, tasks, config if config.configured else None, jobs,
+                            lambda r: bar.update(progress, advance=1, description=f"{r.method} {r.task}"))  # fmt: skip
+    out.print(_summary_table(records))
+    failed = [r for r in records if r.sr < 1]
+    for r in failed[:20]:
+        out.print(f"  {r.method} {r.task}: {r.reason}", markup=False)
+    if len(failed) > 20:
+        out.print(f"  ... and {len(failed) - 20} more (see records.jsonl)")
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "records.jsonl").write_text("".join(r.model_dump_json() + "\n" for r in records))
+        (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
+        (out_dir / "table.md").write_text(markdown_table(records, PAPER_TABLE_I))
+        sr_chart(records, out_dir / "sr.png")
+        out.print(f"wrote records.jsonl, summary.json, table.md and sr.png to {out_dir}")
+
+
+@bench_app.command("list")
+@friendly
+def list_tasks(
+    tier: Annotated[str, typer.Option(help="single, simple, complex or all.")] = "all",
+) -> None:
+    """List the tasks: id, tier, scene, operations, optimal makespan, instruction."""
+    dataset = load_dataset()
+    table = Table(title=f"IMR-Bench: {len(dataset.tasks)} tasks, {len(dataset.scenes)} scenes")
+    for col in ("task", "tier", "scene", "ops", "TS", "instruction"):
+        table.add_column(col)
+    for t in dataset.tier(None if tier == "all" else Tier(tier)):
+        gt = t.ground_truth
+        table.add_row(
+            t.id, t.tier.value, t.scene, str(len(gt.operations)), str(gt.makespan), t.instruction
+        )
+    out.print(table)
+
+
+@bench_app.command("show")
+@friendly
+def show_task(task_id: Annotated[str, typer.Argument(help="Task id, e.g. single-01.")]) -> None:
+    """Show one task: its scene, instruction and ground truth."""
+    dataset = load_dataset()
+    task = dataset.task(task_id)
+    scene = dataset.scene_of(task)
+    out.print(f"[bold]{task.id}[/] ({task.tier.value}), scene {task.scene}: {scene.name}")
+    out.print(f"instruction: {task.instruction}", markup=False)
+    robots = ", ".join(f"{r.id} ({', '.join(d.value for d in r.devices)})" for r in scene.robots)
+    out.print(f"robots: {robots}", markup=False)
+    out.print(f"machines: {', '.join(m.id for m in scene.machines)}", markup=False)
+    gt = task.ground_truth
+    robot_of = {a.operation: a.robot for a in gt.allocations}
+    for op in gt.operations:
+        where = op.machine_1 if op.machine_2 is None else f"{op.machine_1} -> {op.machine_2}"
+        out.print(
+            f"  {op.id}: {op.type.value} {op.workpiece} {where} by {robot_of[op.id]}", markup=False
+        )
+    out.print(f"optimal makespan: {gt.makespan}; goal: {'; '.join(gt.status)}", markup=False)
