@@ -142,3 +142,22 @@ def test_f_is_acyclic_and_left_shift_keeps_feasibility(graph: DisjunctiveGraph) 
     shifted = left_shift(graph, delayed)
     assert check_schedule(graph, shifted) == []
     assert shifted.makespan <= result.schedule.makespan
+
+
+def test_partner_arcs_make_assembly_wait_for_its_base_and_keep_it_there() -> None:
+    from imr.programs.examples import bundled_examples_dir, load_example
+
+    example = load_example(bundled_examples_dir() / "gearbox_cover_screwing")
+    graph = build_graph(example.scene, example.plan)
+    partner = [(a.tail, a.head, a.resource) for a in graph.conjunctive if a.resource]
+    ops = {op.id: op for op in example.plan.operations}
+    for tail, head, resource in partner:
+        assert resource is not None and resource.startswith("partner ")
+        assert ops[tail].type.value == "transport" and ops[head].type.value == "assemble"
+        assert ops[tail].machine_2 == ops[head].machine_1  # the base arrives where it is assembled
+    assert len(partner) == 2
+    for solver in ("fifo", "cpsat"):
+        result = solve(graph, solver)
+        assert result.schedule is not None
+        slots = result.schedule.by_op
+        assert all(slots[t].end <= slots[h].start for t, h, _ in partner)

@@ -87,8 +87,13 @@ def _exclusivity(graph: DisjunctiveGraph, schedule: Schedule) -> Iterable[str]:
 
 
 def _chain(graph: DisjunctiveGraph, workpiece: str) -> list[str]:
-    nxt = {a.tail: a.head for a in graph.conjunctive}
+    """The workpiece's own operations in order (arcs to other workpieces are not followed)."""
     wp_of = {n.id: n.workpiece for n in graph.nodes}
+    nxt = {
+        a.tail: a.head
+        for a in graph.conjunctive
+        if wp_of.get(a.head, workpiece) == workpiece and wp_of.get(a.tail, workpiece) == workpiece
+    }
     firsts = [
         a.head for a in graph.conjunctive if a.tail == SOURCE and wp_of.get(a.head) == workpiece
     ]

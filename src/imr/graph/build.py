@@ -103,10 +103,39 @@ def stays(
     return tuple(out)
 
 
+def partner_arcs(
+    scene: Scene, chains: Mapping[str, Sequence[str]], by_id: Mapping[str, Node]
+) -> tuple[Arc, ...]:
+    """Arcs across workpieces: assembling a part onto its base, or welding a part to its
+    mate (the scene's `assemble_onto`), needs the other part on that machine. The transport
+    that brings it there must end before, and the one that takes it away must start after.
+    """
+    arcs: list[Arc] = []
+    for node in by_id.values():
+        partner = scene.workpieces_by_id[node.workpiece].assemble_onto
+        if partner is None or node.type not in ("assemble", "weld"):
+            continue
+        here = scene.initial_location.get(partner)
+        arrive: str | None = None
+        for oid in chains.get(partner, ()):
+            other = by_id[oid]
+            if other.is_transport and here == node.machine_1:
+                arcs.append(Arc(node.id, oid, ArcKind.CONJUNCTIVE, f"partner {partner}"))
+                break  # it leaves after the operation; later visits are not this one
+            if other.is_transport and other.machine_2 == node.machine_1:
+                arrive = oid
+            if other.is_transport:
+                here = other.machine_2
+        if arrive is not None:
+            arcs.append(Arc(arrive, node.id, ArcKind.CONJUNCTIVE, f"partner {partner}"))
+    return tuple(arcs)
+
+
 def build_graph(scene: Scene, plan: TaskPlan) -> DisjunctiveGraph:
     """G for a plan that `imr.plan.check_plan` accepted."""
     vertices = nodes(scene, plan)
     chains = {p.workpiece: list(p.operations) for p in plan.precedence}
+    by_id = {n.id: n for n in vertices}
     resources = Resources(
         exclusive_machines=frozenset(m.id for m in scene.machines if m.exclusive),
         capacity={m.id: m.capacity for m in scene.machines if m.capacity is not None},
@@ -114,11 +143,11 @@ def build_graph(scene: Scene, plan: TaskPlan) -> DisjunctiveGraph:
     )
     return DisjunctiveGraph(
         nodes=vertices,
-        conjunctive=conjunctive_arcs(chains.values()),
+        conjunctive=conjunctive_arcs(chains.values()) + partner_arcs(scene, chains, by_id),
         machine_edges=machine_edges(vertices, resources.exclusive_machines),
         robot_edges=robot_edges(vertices),
         resources=resources,
-        stays=stays(chains, {n.id: n for n in vertices}, resources.initial_location),
+        stays=stays(chains, by_id, resources.initial_location),
         name=scene.name,
     )
 

@@ -25,7 +25,7 @@ def _process(
     r, state = robot_arg(world, skill, robot)
     t = typed_arg(skill, kind, target, Target, made_by)
     if t.kind != kind:
-        raise SkillError(skill, f"the argument must come from {made_by}, not be the {t.place}")
+        raise SkillError(skill, f"the argument must come from {made_by}, not be {t.place}")
     if t.robot is not None and t.robot != r.id:
         raise SkillError(skill, f"the {t.place} was computed for {t.robot!r}, not {r.id!r}")
     if not any(tool.value in state.devices_on for tool in tools):
