@@ -196,3 +196,22 @@ def test_cli_program_llm_failure_is_one_line(llm_server: ScriptedLLM) -> None:
     assert result.exit_code == 1
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: no acceptable program after 3 answer(s)")
+
+
+def test_without_the_tree_the_prompt_carries_the_examples(
+    llm_server: ScriptedLLM, cell: tuple[Scene, TaskPlan, ScheduleGraph]
+) -> None:
+    """The paper's "w/o T" ablation: examples E instead of the tree, same checking loop."""
+    from imr.programs.examples import load_examples
+    from imr.programs.generators import GenerationInputs, generate
+
+    scene, plan, f = cell
+    llm_server.add(f"```python\n{correct_program(cell)}```")
+    inputs = GenerationInputs(scene, plan, f, llm=llm(llm_server))
+    program, source = generate("llm-examples", inputs)
+    assert len(program.calls) == 9 and source == correct_program(cell)
+    prompt = llm_server.chat_requests[0]["messages"][1]["content"]
+    examples = load_examples()
+    assert len(examples) >= 5
+    assert all(e.instruction in prompt for e in examples)
+    assert "process tree" not in prompt.lower()
