@@ -17,6 +17,7 @@ from imr.plan import TaskPlan, load_plan
 from imr.plan.effects import plan_effects
 from imr.process_tree import default_tree
 from imr.programs import generate_program, parse_program, render_program
+from imr.programs.examples import ProgramExample, load_examples
 from imr.scene import Scene, load_scene
 from imr.solvers import solve
 from tests.conftest import DATA
@@ -147,3 +148,22 @@ def test_there_are_cases_for_every_operation_type() -> None:
         scene = load_scene(case / "scene.json")
         kinds |= {op.type.value for op in load_plan(case / "plan.json", scene).operations}
     assert kinds == {"transport", "polish", "weld", "bevel", "assemble"}
+
+
+EXAMPLES = load_examples()
+
+
+@pytest.mark.parametrize("example", EXAMPLES, ids=[e.name for e in EXAMPLES])
+def test_the_deterministic_program_reaches_each_program_examples_effects(
+    example: ProgramExample,
+) -> None:
+    graph = build_graph(example.scene, example.plan)
+    result = solve(graph, "cpsat")
+    assert result.schedule is not None
+    f = orient(graph, result.schedule)
+    source = render_program(
+        generate_program(example.scene, example.plan, f.schedule.allocation, default_tree())
+    )
+    run = execute(example.scene, f, source)
+    assert run.executable, run.error
+    assert run.status == plan_effects(example.scene, example.plan)
