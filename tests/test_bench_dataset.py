@@ -3,13 +3,12 @@ the paper's, and together the tasks exercise every branch of the process tree.""
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from statistics import mean
 
 import pytest
 
 from imr.bench import Dataset, Tier, load_dataset
-from imr.bench.verify import verify_task
+from imr.bench.runner import TaskRecord, run_bench
 from imr.graph import build_graph
 from imr.process_tree import Context, choose_branch, default_tree
 
@@ -17,11 +16,9 @@ DATASET = load_dataset()
 
 
 @pytest.fixture(scope="module")
-def verified() -> dict[str, list[str]]:
-    """verify_task for every task, run concurrently (each spawns a sandbox process)."""
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        results = pool.map(lambda t: (t.id, verify_task(DATASET, t)), DATASET.tasks)
-        return dict(results)
+def oracle() -> dict[str, TaskRecord]:
+    """The GT plans through CP-SAT, the deterministic generator and the simulator."""
+    return {r.task: r for r in run_bench(DATASET, ["oracle"], DATASET.tasks, None, jobs=4)}
 
 
 def test_the_sizes_are_the_papers() -> None:
@@ -43,9 +40,17 @@ def test_average_operations_per_tier_are_near_the_papers(
 
 @pytest.mark.parametrize("task", [t.id for t in DATASET.tasks])
 def test_each_ground_truth_is_optimal_executable_and_reaches_its_status(
-    task: str, verified: dict[str, list[str]]
+    task: str, oracle: dict[str, TaskRecord]
 ) -> None:
-    assert verified[task] == []
+    """CP-SAT proves the authored makespan optimal (SE = 1 with status optimal), the
+    deterministic program runs (Exe = 1) and reaches exactly the authored Status (GCR = 1,
+    no side effects): the oracle scores 1 on every metric."""
+    record = oracle[task]
+    assert record.details["schedule_status"] == "optimal"
+    assert (record.oc, record.se, record.exe, record.gcr, record.sr) == (1, 1, 1, 1, 1), (
+        record.reason
+    )
+    assert record.side_effects == []
 
 
 def test_tasks_are_distinct_and_scenes_are_used() -> None:

@@ -25,14 +25,15 @@ app.add_typer(bench_app, name="bench")
 
 
 def _summary_table(records: list[TaskRecord]) -> Table:
-    table = Table(title="IMR-Bench (means per tier)")
-    table.add_column("method")
-    for tier in TIERS:
-        for m in METRICS:
-            table.add_column(f"{tier[:3]} {m.upper() if m != 'exe' else 'Exe'}", justify="right")
+    """Means per method and tier (the Markdown in --out has the paper's wide layout)."""
+    table = Table(title="IMR-Bench")
+    for col in ("method", "tier", "tasks", "OC", "SE", "Exe", "GCR", "SR"):
+        table.add_column(col, justify="left" if col in ("method", "tier") else "right")
     for method, tiers in summarize(records).items():
-        cells = [f"{tiers[t][m]:.2f}" if t in tiers else "-" for t in TIERS for m in METRICS]
-        table.add_row(method, *cells)
+        for tier in TIERS:
+            if tier in tiers:
+                values = [f"{tiers[tier][m]:.2f}" for m in METRICS]
+                table.add_row(method, tier, str(int(tiers[tier]["tasks"])), *values)
     return table
 
 

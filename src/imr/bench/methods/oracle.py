@@ -30,11 +30,9 @@ class OracleMethod:
             outcome.failure = f"schedule: {result.status.value}: {result.message}"
             return outcome
         f = orient(graph, result.schedule)
-        outcome.allocation, outcome.feasible, outcome.makespan = (
-            f.schedule.allocation,
-            True,
-            result.makespan,
-        )
+        outcome.allocation = f.schedule.allocation
+        outcome.feasible, outcome.makespan = True, result.makespan
+        outcome.details["schedule_status"] = result.status.value
         try:
             source = render_program(
                 generate_program(scene, plan, outcome.allocation, default_tree())
