@@ -13,7 +13,7 @@ from imr import examples
 from imr.cli.app import EXIT_NO_SCHEDULE, app, err, friendly, out
 from imr.errors import UserError
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
-from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
+from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot, schedule_rows
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.jobshop import load_jssp
 from imr.plan import load_plan
@@ -58,26 +58,6 @@ def solved(
         err.print(f"no schedule: {result.status.value}: {result.message}", markup=False)
         raise typer.Exit(EXIT_NO_SCHEDULE)
     return result, orient(graph, result.schedule)
-
-
-def schedule_rows(f: ScheduleGraph) -> list[dict[str, object]]:
-    """Every operation with its start, end, robot and machines, in start order."""
-    rows: list[dict[str, object]] = []
-    for slot in f.schedule.slots:
-        n = f.graph.by_id[slot.op]
-        rows.append(
-            {
-                "operation": n.id,
-                "type": n.type,
-                "workpiece": n.workpiece,
-                "machine_1": n.machine_1,
-                "machine_2": n.machine_2,
-                "robot": slot.robot,
-                "start": slot.start,
-                "end": slot.end,
-            }
-        )
-    return rows
 
 
 @app.command()

@@ -79,3 +79,14 @@ def graph_to_dot(graph: DisjunctiveGraph) -> str:
 def schedule_graph_to_dot(f: ScheduleGraph) -> str:
     """F: every edge oriented."""
     return "\n".join(_dot_lines(f.graph, f.arcs, directed=True)) + "\n"
+
+
+def schedule_rows(f: ScheduleGraph) -> list[dict[str, Any]]:
+    """Every operation with its start, end, robot and machines, in start order."""
+    rows = []
+    for slot in f.schedule.slots:
+        n = f.graph.by_id[slot.op]
+        rows.append({"operation": n.id, "type": n.type, "workpiece": n.workpiece,
+                     "machine_1": n.machine_1, "machine_2": n.machine_2, "robot": slot.robot,
+                     "start": slot.start, "end": slot.end})  # fmt: skip
+    return rows

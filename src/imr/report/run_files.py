@@ -1,6 +1,8 @@
 """The files a run leaves behind, each loadable on its own: plan.json (with the robots the
 schedule used), graph.json and graph.dot (G), schedule.json, schedule_graph.dot (F),
-gantt.png, program.py, trace.json, status.json and summary.json."""
+gantt.png, program.py, tree.json (the process tree the program was generated with),
+trace.json, status.json and summary.json; then report.html (`imr.report.html`) and the
+report's PNG figures, built from those files."""
 
 from __future__ import annotations
 
@@ -8,25 +10,16 @@ import json
 from pathlib import Path
 from typing import Any
 
-from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
+from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot, schedule_rows
 from imr.pipeline import RunResult
+from imr.process_tree import default_tree
 from imr.report.gantt import write_gantt
+from imr.report.html import FIGURES, build_report
 
 
 def _dump(path: Path, data: Any) -> Path:
     path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
     return path
-
-
-def schedule_rows(result: RunResult) -> list[dict[str, Any]]:
-    assert result.f is not None
-    rows = []
-    for slot in result.f.schedule.slots:
-        n = result.f.graph.by_id[slot.op]
-        rows.append({"operation": n.id, "type": n.type, "workpiece": n.workpiece,
-                     "machine_1": n.machine_1, "machine_2": n.machine_2, "robot": slot.robot,
-                     "start": slot.start, "end": slot.end})  # fmt: skip
-    return rows
 
 
 def write_run(result: RunResult, out: Path) -> list[Path]:
@@ -43,7 +36,7 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
         (out / "graph.dot").write_text(_graph_dot(result), encoding="utf-8")
         written.append(out / "graph.dot")
     if result.solved is not None and result.f is not None:
-        schedule = result.solved.to_json() | {"schedule": schedule_rows(result)}
+        schedule = result.solved.to_json() | {"schedule": schedule_rows(result.f)}
         written.append(_dump(out / "schedule.json", schedule))
         (out / "schedule_graph.dot").write_text(schedule_graph_to_dot(result.f), encoding="utf-8")
         written.append(out / "schedule_graph.dot")
@@ -51,6 +44,8 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
     if result.program is not None:
         (out / "program.py").write_text(result.program, encoding="utf-8")
         written.append(out / "program.py")
+        tree = result.options.tree or default_tree()
+        written.append(_dump(out / "tree.json", tree.model_dump(mode="json")))
     if result.execution is not None:
         execution = result.execution.model_dump(mode="json")
         written.append(_dump(out / "trace.json", execution["trace"]))
@@ -58,7 +53,8 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
                   "missed": result.missed, "executable": execution["executable"],
                   "error": execution["error"], "final_state": execution["final_state"]}  # fmt: skip
         written.append(_dump(out / "status.json", status))
-    return written
+    written.append(build_report(out))
+    return written + [p for p in map(out.joinpath, FIGURES) if p.exists()]
 
 
 def _graph_dot(result: RunResult) -> str:

@@ -62,47 +62,17 @@ class Fact:
         return f"{self.workpiece} {self.kind} {self.value}"
 
 
-class MachineData(Mapping[str, Any]):
-    """Read-only scene data of a machine as programs see it: `machine_1['Points'][...]`."""
+class ReadOnly(Mapping[str, Any]):
+    """Scene data as programs see it: readable by key, never writable."""
 
-    def __init__(self, machine: Machine) -> None:
-        points = {name: tuple(xyz) for name, xyz in machine.points.items()}
-        for name in STANDARD_POINTS:
-            points.setdefault(name, (0.0, 0.0, 0.0))
-        self._data: dict[str, Any] = {
-            "Name": machine.id,
-            "Kind": machine.kind.value,
-            "Operations": tuple(op.value for op in machine.operations),
-            "Mounted_Camera": machine.mounted_camera,
-            "Points": _ReadOnly({n: ScenePoint(machine.id, n, xyz) for n, xyz in points.items()}),
-        }
-        self.id = machine.id
+    what = "scene data"
 
-    def __getitem__(self, key: str) -> Any:
-        if key not in self._data:
-            raise KeyError(f"machine data has no {key!r} (it has: {', '.join(self._data)})")
-        return self._data[key]
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._data)
-
-    def __len__(self) -> int:
-        return len(self._data)
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        raise TypeError("scene data is read-only")
-
-    def __repr__(self) -> str:
-        return f"<machine {self.id!r}>"
-
-
-class _ReadOnly(Mapping[str, Any]):
     def __init__(self, data: dict[str, Any]) -> None:
         self._data = data
 
     def __getitem__(self, key: str) -> Any:
         if key not in self._data:
-            raise KeyError(f"no point {key!r} (points: {', '.join(self._data)})")
+            raise KeyError(f"{self.what} has no {key!r} (it has: {', '.join(self._data)})")
         return self._data[key]
 
     def __iter__(self) -> Iterator[str]:
@@ -113,6 +83,31 @@ class _ReadOnly(Mapping[str, Any]):
 
     def __setitem__(self, key: str, value: Any) -> None:
         raise TypeError("scene data is read-only")
+
+
+class MachineData(ReadOnly):
+    """A machine's scene data: `machine_1['Points']['Photo_Point']`, `machine_1['Name']`."""
+
+    what = "machine data"
+
+    def __init__(self, machine: Machine) -> None:
+        points = {name: tuple(xyz) for name, xyz in machine.points.items()}
+        for name in STANDARD_POINTS:
+            points.setdefault(name, (0.0, 0.0, 0.0))
+        named = {n: ScenePoint(machine.id, n, xyz) for n, xyz in points.items()}
+        super().__init__(
+            {
+                "Name": machine.id,
+                "Kind": machine.kind.value,
+                "Operations": tuple(op.value for op in machine.operations),
+                "Mounted_Camera": machine.mounted_camera,
+                "Points": ReadOnly(named),
+            }
+        )
+        self.id = machine.id
+
+    def __repr__(self) -> str:
+        return f"<machine {self.id!r}>"
 
 
 class World:
