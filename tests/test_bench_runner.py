@@ -30,9 +30,12 @@ def mini() -> Dataset:
 
 
 def test_the_oracle_scores_one_on_every_metric(mini: Dataset) -> None:
-    [record] = run_bench(mini, ["oracle"], mini.tasks, None)
-    assert (record.oc, record.se, record.exe, record.gcr, record.sr) == (1, 1, 1, 1, 1)
-    assert record.makespan == 6 and record.reason is None and record.side_effects == []
+    records = run_bench(mini, ["oracle"], mini.tasks, None)
+    assert [r.tier for r in records] == ["simple", "single", "complex"]
+    for record in records:
+        assert (record.oc, record.se, record.exe, record.gcr, record.sr) == (1, 1, 1, 1, 1)
+        assert record.reason is None and record.side_effects == []
+    assert [r.makespan for r in records] == [6, 4, 7]
 
 
 def oracle_run(mini: Dataset) -> MethodRun:
@@ -93,7 +96,7 @@ def test_a_crashing_method_is_a_scored_row(mini: Dataset, monkeypatch: pytest.Mo
         raise RuntimeError("boom")
 
     monkeypatch.setattr(OracleMethod, "run", explode)
-    [record] = run_bench(mini, ["oracle"], mini.tasks, None)
+    [record] = run_bench(mini, ["oracle"], [mini.task("mini-01")], None)
     assert record.sr == 0.0 and record.reason == "internal: RuntimeError: boom"
 
 
@@ -105,7 +108,7 @@ def test_methods_that_need_a_model_say_so(mini: Dataset) -> None:
 
 
 def test_the_table_has_the_papers_layout_and_figures(mini: Dataset, tmp_path: Path) -> None:
-    records = run_bench(mini, ["oracle"], mini.tasks, None)
+    records = run_bench(mini, ["oracle"], [mini.task("mini-01")], None)
     table = markdown_table(records, PAPER_TABLE_I)
     lines = table.splitlines()
     assert lines[0].startswith(
