@@ -1,0 +1,155 @@
+"""The report's drawings as PNG files for papers and slides: cell.png, graph_G.png and
+graph_F.png (gantt.png comes with the run's files). Same layouts as the inline SVG;
+matplotlib's object API only (no pyplot state), so figures can be drawn from any thread."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, FancyArrowPatch, FancyBboxPatch, Polygon
+
+from imr.report.layout import (
+    ARC_COLOURS,
+    NODE_FILL,
+    NODE_STROKE,
+    bend,
+    convex_hull,
+    graph_layout,
+)
+from imr.report.load import RunFiles
+from imr.report.svg_cell import CellDrawing, short
+from imr.report.svg_graphs import SIDE, style_of
+
+DPI = 150
+LINESTYLE = {"conjunctive": "-", "partner": "-.", "machine": ":", "robot": ":", "capacity": "--"}
+
+
+def _figure(width_px: float, height_px: float) -> tuple[Figure, Any]:
+    fig = Figure(figsize=(max(width_px, 200) / 100, max(height_px, 120) / 100))
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, width_px)
+    ax.set_ylim(height_px, 0)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return fig, ax
+
+
+def cell_png(drawing: CellDrawing, path: Path) -> Path:
+    f = drawing.frame
+    fig, ax = _figure(f.width, f.height)
+    scene = drawing.scene
+    for r in scene.robots:
+        c, robot = drawing.robot_colour(r.id), drawing.robot_px(r.id)
+        reach = [drawing.machine_px(m) for m in r.workspace if m in drawing.layout.machines]
+        hull = convex_hull([robot, *reach])
+        if len(hull) >= 3:
+            ax.add_patch(Polygon(hull, closed=True, facecolor=c, alpha=0.10, edgecolor=c))
+        for x, y in reach:
+            ax.plot([robot[0], x], [robot[1], y], color=c, linestyle="--", linewidth=1.2)
+    for m in scene.machines:
+        (x, y), (w, h) = drawing.machine_px(m.id), drawing.box[m.id]
+        ax.add_patch(
+            FancyBboxPatch(
+                (x - w / 2, y - h / 2),
+                w,
+                h,
+                boxstyle="round,pad=0,rounding_size=7",
+                facecolor="#f5f5f5",
+                edgecolor="#616161",
+            )
+        )
+        ax.text(x, y - h / 2 + 12, m.id, ha="center", va="center", fontsize=7, weight="bold")
+        ax.text(
+            x, y + h / 2 + 10, m.kind.value, ha="center", va="center", fontsize=6, color="#616161"
+        )
+    for r in scene.robots:
+        x, y = drawing.robot_px(r.id)
+        ax.add_patch(Circle((x, y), 17, facecolor=drawing.robot_colour(r.id), edgecolor="#212121"))
+        ax.text(x, y, short(r.id), ha="center", va="center", fontsize=7, color="white")
+        ax.text(x, y - 25, r.id, ha="center", va="center", fontsize=7)
+    if drawing.states:
+        start = drawing.states[0]
+        for wid, (x, y) in drawing.markers(start).items():
+            ax.add_patch(
+                Circle(
+                    (x, y),
+                    8,
+                    facecolor=drawing.fill(start, wid),
+                    edgecolor=drawing.wp_colour(wid),
+                    linewidth=2,
+                )
+            )
+            ax.text(x, y + 17, wid, ha="center", va="center", fontsize=6)
+    fig.savefig(path, dpi=DPI)
+    return path
+
+
+def graph_png(doc: dict[str, Any], which: str, allocation: dict[str, str], path: Path) -> Path:
+    layout = graph_layout(doc)
+    fig, ax = _figure(layout.width, layout.height)
+    if which == "F":
+        arcs = list(doc.get("schedule_graph") or [])
+    else:
+        arcs = [
+            *(doc.get("conjunctive") or []),
+            *(doc.get("machine_disjunctive") or []),
+            *(doc.get("robot_disjunctive") or []),
+        ]
+    for arc in arcs:
+        a, b = layout.pos.get(str(arc["from"])), layout.pos.get(str(arc["to"]))
+        if a is None or b is None:
+            continue
+        kind = style_of(arc)
+        offset = bend(a, b, layout, SIDE.get(kind, 1.0), 0.0 if kind == "conjunctive" else 0.12)
+        length = ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2) ** 0.5 or 1.0
+        directed = which == "F" or kind == "conjunctive"
+        ax.add_patch(
+            FancyArrowPatch(
+                a,
+                b,
+                connectionstyle=f"arc3,rad={-2 * offset / length:.3f}",
+                arrowstyle="-|>" if directed else "-",
+                mutation_scale=10,
+                color=ARC_COLOURS.get(kind, "#000"),
+                linestyle=LINESTYLE.get(kind, "-"),
+                linewidth=1.2,
+                shrinkA=layout.radius,
+                shrinkB=layout.radius,
+            )
+        )
+    vertices = {str(v["id"]): v for v in doc.get("vertices") or []}
+    for nid, (x, y) in layout.pos.items():
+        ax.add_patch(
+            Circle(
+                (x, y),
+                layout.radius,
+                facecolor=NODE_FILL,
+                edgecolor=NODE_STROKE,
+                linewidth=1.5,
+                zorder=3,
+            )
+        )
+        v = vertices.get(nid)
+        robot = (allocation.get(nid) if which == "F" else v.get("robot")) if v else None
+        ax.text(x, y - (5 if robot else 0), nid, ha="center", va="center", fontsize=7, zorder=4)
+        if robot:
+            ax.text(x, y + 8, short(robot), ha="center", va="center", fontsize=5.5, zorder=4)
+    for i, wp in enumerate(layout.rows):
+        ax.text(4, layout.row_y(i), wp, ha="left", va="center", fontsize=7)
+    fig.savefig(path, dpi=DPI)
+    return path
+
+
+def write_figures(files: RunFiles, drawing: CellDrawing | None, out: Path) -> list[Path]:
+    written = []
+    if drawing is not None:
+        written.append(cell_png(drawing, out / "cell.png"))
+    if files.graph is not None and files.graph.get("vertices"):
+        written.append(graph_png(files.graph, "G", files.allocation, out / "graph_G.png"))
+        if "schedule_graph" in files.graph:
+            written.append(graph_png(files.graph, "F", files.allocation, out / "graph_F.png"))
+    return written

@@ -1,0 +1,61 @@
+"""The run report: one self-contained HTML file built from the files of a run directory
+only (so `imr report DIR` rebuilds it), with the cell, the plan, G and F, the schedule and
+the per-robot timeline, a step slider over the cell's state, the highlighted program
+linked to its process-tree paths, and the outcome. Sections without data say why.
+Also writes the figures as PNG files (cell.png, graph_G.png, graph_F.png)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from imr.report.figures import write_figures
+from imr.report.htmlkit import page
+from imr.report.load import read_run
+from imr.report.outcome import banner, outcome_section
+from imr.report.sections import (
+    cell_section,
+    graphs_section,
+    plan_section,
+    schedule_section,
+    timeline_section,
+)
+from imr.report.states import step_states
+from imr.report.steps import program_section, state_section
+from imr.report.svg_cell import CellDrawing
+
+FIGURES = ("cell.png", "graph_G.png", "graph_F.png")
+SECTIONS = (
+    ("outcome", "Outcome"),
+    ("cell", "Cell"),
+    ("plan", "Plan"),
+    ("graphs", "Graphs G and F"),
+    ("schedule", "Schedule"),
+    ("timeline", "Timeline"),
+    ("state", "Step by step"),
+    ("program", "Program"),
+)
+
+
+def build_report(run_dir: Path, figures: bool = True) -> Path:
+    """Write run_dir/report.html (and the PNG figures) from the run's files."""
+    run_dir = Path(run_dir)
+    files = read_run(run_dir)
+    states = step_states(files)
+    drawing = CellDrawing(files.scene, states) if files.scene is not None else None
+    body = [banner(files)]
+    body += [
+        outcome_section(files),
+        cell_section(files, drawing),
+        plan_section(files),
+        graphs_section(files),
+        schedule_section(files),
+        timeline_section(files),
+        state_section(files, drawing, states),
+        program_section(files),
+    ]
+    if figures:
+        write_figures(files, drawing, run_dir)
+    title = f"imr run report: {files.summary.get('scene') or run_dir.name}"
+    path = run_dir / "report.html"
+    path.write_text(page(title, SECTIONS, "\n".join(body)), encoding="utf-8")
+    return path

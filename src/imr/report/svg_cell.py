@@ -1,0 +1,201 @@
+"""The cell as inline SVG: machines as boxes, robots as discs with their reach (a shaded
+hull over the machines of their workspace, and a dashed line to each), workpieces as
+small discs on the machine they are on or beside the robot that holds them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+from imr.report.htmlkit import esc, slug
+from imr.report.layout import (
+    ROBOT_COLOURS,
+    WORKPIECE_COLOURS,
+    XY,
+    CellLayout,
+    Frame,
+    cell_layout,
+    colour,
+    convex_hull,
+    frame,
+)
+from imr.report.states import ROBOT, StepState
+from imr.scene.models import Scene
+
+WP_R, WP_GAP, PER_ROW = 8.0, 20.0, 5
+
+
+@dataclass
+class CellDrawing:
+    scene: Scene
+    states: list[StepState]
+
+    @cached_property
+    def layout(self) -> CellLayout:
+        return cell_layout(self.scene)
+
+    @cached_property
+    def frame(self) -> Frame:
+        return frame(self.layout.points())
+
+    @cached_property
+    def box(self) -> dict[str, tuple[float, float]]:
+        """Width and height of each machine's box: room for the most it ever holds."""
+        most = {m.id: max(len(m.workpieces), 1) for m in self.scene.machines}
+        for s in self.states:
+            for where in s.location.values():
+                if where in most:
+                    most[where] = max(
+                        most[where], sum(1 for v in s.location.values() if v == where)
+                    )
+        return {
+            m: (
+                max(104.0, min(most[m], PER_ROW) * WP_GAP + 24),
+                42.0 + ((most[m] - 1) // PER_ROW + 1) * WP_GAP,
+            )
+            for m in most
+        }
+
+    def robot_colour(self, rid: str) -> str:
+        return colour(ROBOT_COLOURS, [r.id for r in self.scene.robots].index(rid))
+
+    def wp_colour(self, wid: str) -> str:
+        return colour(WORKPIECE_COLOURS, [w.id for w in self.scene.workpieces].index(wid))
+
+    def machine_px(self, mid: str) -> XY:
+        return self.frame.px(self.layout.machines[mid])
+
+    def robot_px(self, rid: str) -> XY:
+        return self.frame.px(self.layout.robots[rid])
+
+    def markers(self, state: StepState) -> dict[str, XY]:
+        """Where each workpiece's disc goes in this state."""
+        out: dict[str, XY] = {}
+        order = [w.id for w in self.scene.workpieces]
+        groups: dict[str, list[str]] = {}
+        for wid in order:
+            groups.setdefault(state.location.get(wid, ""), []).append(wid)
+        for where, members in groups.items():
+            for i, wid in enumerate(members):
+                if where in self.layout.machines:
+                    x, y = self.machine_px(where)
+                    n = min(len(members), PER_ROW)
+                    out[wid] = (
+                        x - (n - 1) * WP_GAP / 2 + (i % PER_ROW) * WP_GAP,
+                        y + 6 + (i // PER_ROW) * WP_GAP,
+                    )
+                elif where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
+                    x, y = self.robot_px(where[len(ROBOT) :])
+                    out[wid] = (x + 24 + i * WP_GAP, y - 18)
+                else:
+                    out[wid] = (14 + i * WP_GAP, 14.0)
+        return out
+
+    def fill(self, state: StepState, wid: str) -> str:
+        return self.wp_colour(wid) if state.states.get(wid) else "#ffffff"
+
+    def svg(self, state: StepState | None, element_id: str) -> str:
+        f = self.frame
+        parts = [
+            f'<svg id="{element_id}" class="cell" xmlns="http://www.w3.org/2000/svg" '
+            f'viewBox="0 0 {f.width:.0f} {f.height:.0f}" width="{f.width:.0f}" '
+            f'height="{f.height:.0f}" role="img" aria-label="cell layout">'
+        ]
+        parts += [self._reach(r.id, r.workspace) for r in self.scene.robots]
+        parts.append('<g class="activity"></g>')
+        parts += [self._machine(m.id, m.kind.value) for m in self.scene.machines]
+        parts += [self._robot(r.id) for r in self.scene.robots]
+        if state is not None:
+            at = self.markers(state)
+            for w in self.scene.workpieces:
+                x, y = at[w.id]
+                parts.append(
+                    f'<g class="wp" data-wp="{esc(w.id)}" transform="translate({x:.1f},{y:.1f})">'
+                    f"<title>{esc(w.id)} ({esc(w.type)})</title>"
+                    f'<circle r="{WP_R}" fill="{self.fill(state, w.id)}" '
+                    f'stroke="{self.wp_colour(w.id)}" stroke-width="2.5"/>'
+                    f'<text y="{WP_R + 11}" class="wp-label">{esc(w.id)}</text></g>'
+                )
+        parts.append("</svg>")
+        return "\n".join(parts)
+
+    def _reach(self, rid: str, workspace: list[str]) -> str:
+        c = self.robot_colour(rid)
+        robot = self.robot_px(rid)
+        reach = [self.machine_px(m) for m in workspace if m in self.layout.machines]
+        hull = convex_hull([robot, *reach])
+        out = [f'<g class="reach" data-robot="{esc(rid)}">']
+        if len(hull) >= 2:
+            pts = " ".join(f"{x:.1f},{y:.1f}" for x, y in hull)
+            out.append(
+                f'<polygon points="{pts}" fill="{c}" fill-opacity="0.10" stroke="{c}" '
+                'stroke-opacity="0.10" stroke-linejoin="round" stroke-width="30"/>'
+            )
+        for x, y in reach:
+            out.append(
+                f'<line x1="{robot[0]:.1f}" y1="{robot[1]:.1f}" x2="{x:.1f}" y2="{y:.1f}" '
+                f'stroke="{c}" stroke-width="2" stroke-dasharray="6 4"/>'
+            )
+        return "".join(out) + "</g>"
+
+    def _machine(self, mid: str, kind: str) -> str:
+        (x, y), (w, h) = self.machine_px(mid), self.box[mid]
+        m = self.scene.machines_by_id[mid]
+        cap = "∞" if m.capacity is None else str(m.capacity)
+        name = mid if len(mid) <= 22 else mid[:21] + "…"
+        return (
+            f'<g class="machine" data-machine="{esc(mid)}"><title>{esc(mid)}: {esc(kind)}, '
+            f"hosts {esc(', '.join(o.value for o in m.operations))}, capacity {cap}</title>"
+            f'<rect x="{x - w / 2:.1f}" y="{y - h / 2:.1f}" width="{w:.0f}" height="{h:.0f}" '
+            'rx="7" fill="#f5f5f5" stroke="#616161" stroke-width="1.5"/>'
+            f'<text x="{x:.1f}" y="{y - h / 2 + 14:.1f}" class="m-label">{esc(name)}</text>'
+            f'<text x="{x:.1f}" y="{y + h / 2 + 13:.1f}" class="m-kind">{esc(kind)} · cap {cap}'
+            "</text></g>"
+        )
+
+    def _robot(self, rid: str) -> str:
+        x, y = self.robot_px(rid)
+        c = self.robot_colour(rid)
+        r = self.scene.robots_by_id[rid]
+        devices = ", ".join(d.value for d in r.devices) or "no devices"
+        return (
+            f'<g class="robot" data-robot="{esc(rid)}"><title>{esc(rid)}: {esc(devices)}</title>'
+            f'<circle cx="{x:.1f}" cy="{y:.1f}" r="17" fill="{c}" stroke="#212121"/>'
+            f'<text x="{x:.1f}" y="{y + 4:.1f}" class="r-short">{esc(short(rid))}</text>'
+            f'<text x="{x:.1f}" y="{y - 23:.1f}" class="r-label">{esc(rid)}</text>'
+            f'<text x="{x:.1f}" y="{y + 31:.1f}" class="r-hold" data-key="{slug(rid)}"></text>'
+            "</g>"
+        )
+
+    def activity(
+        self, state: StepState, ops: dict[str, dict[str, Any]], allocation: dict[str, str]
+    ) -> list[list[Any]]:
+        """Lines from each robot at work in this step to the machines its operation uses."""
+        lines: list[list[Any]] = []
+        for op in state.running:
+            robot, info = allocation.get(op), ops.get(op) or {}
+            if robot not in self.layout.robots:
+                continue
+            rx, ry = self.robot_px(robot)
+            for m in (info.get("machine_1"), info.get("machine_2")):
+                if m in self.layout.machines:
+                    x, y = self.machine_px(m)
+                    lines.append(
+                        [
+                            round(rx, 1),
+                            round(ry, 1),
+                            round(x, 1),
+                            round(y, 1),
+                            self.robot_colour(robot),
+                        ]
+                    )
+        return lines
+
+
+def short(name: str) -> str:
+    """'Robot 2' -> 'R2': a label that fits in a disc."""
+    words = name.split()
+    if len(words) > 1 and words[-1].isdigit():
+        return words[0][0].upper() + words[-1]
+    return name[:3]

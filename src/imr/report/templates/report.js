@@ -1,0 +1,61 @@
+// The step slider: redraws the cell's state from the frames the report embeds (workpiece
+// discs, what robots hold, robots at work, the state panel) and moves the Gantt cursor.
+(function () {
+  "use strict";
+  var data = document.getElementById("state-data");
+  var slider = document.getElementById("step-slider");
+  if (!data || !slider) { return; }
+  var frames = JSON.parse(data.textContent);
+  var svg = document.getElementById("state-cell");
+  var panel = document.getElementById("state-panel");
+  var label = document.getElementById("step-label");
+  var cursor = document.getElementById("gantt-cursor");
+  var NS = "http://www.w3.org/2000/svg";
+
+  function show(k) {
+    var f = frames[k];
+    if (!f) { return; }
+    label.textContent = f.label;
+    panel.innerHTML = f.panel;
+    var discs = svg.querySelectorAll("g.wp");
+    for (var i = 0; i < discs.length; i++) {
+      var m = f.markers[discs[i].getAttribute("data-wp")];
+      if (!m) { continue; }
+      discs[i].setAttribute("transform", "translate(" + m[0] + "," + m[1] + ")");
+      discs[i].querySelector("circle").setAttribute("fill", m[2]);
+    }
+    var holds = svg.querySelectorAll("text.r-hold");
+    for (var j = 0; j < holds.length; j++) {
+      holds[j].textContent = f.hold[holds[j].getAttribute("data-key")] || "";
+    }
+    var activity = svg.querySelector("g.activity");
+    while (activity.firstChild) { activity.removeChild(activity.firstChild); }
+    f.lines.forEach(function (l) {
+      var line = document.createElementNS(NS, "line");
+      line.setAttribute("x1", l[0]); line.setAttribute("y1", l[1]);
+      line.setAttribute("x2", l[2]); line.setAttribute("y2", l[3]);
+      line.setAttribute("stroke", l[4]); line.setAttribute("stroke-width", "7");
+      line.setAttribute("stroke-opacity", "0.55"); line.setAttribute("stroke-linecap", "round");
+      activity.appendChild(line);
+    });
+    var cells = document.querySelectorAll("table.timeline td[data-step]");
+    for (var c = 0; c < cells.length; c++) {
+      cells[c].classList.toggle("now", cells[c].getAttribute("data-step") === String(k));
+    }
+    if (cursor) {
+      var x = parseFloat(cursor.getAttribute("data-left")) + k * parseFloat(cursor.getAttribute("data-step"));
+      cursor.setAttribute("x1", x); cursor.setAttribute("x2", x);
+    }
+  }
+
+  function go(k) {
+    var v = Math.max(0, Math.min(frames.length - 1, k));
+    slider.value = String(v);
+    show(v);
+  }
+
+  slider.addEventListener("input", function () { show(parseInt(slider.value, 10)); });
+  document.getElementById("step-prev").addEventListener("click", function () { go(parseInt(slider.value, 10) - 1); });
+  document.getElementById("step-next").addEventListener("click", function () { go(parseInt(slider.value, 10) + 1); });
+  show(parseInt(slider.value, 10) || 0);
+}());
