@@ -1,0 +1,225 @@
+"""The symbolic planner's closed vocabulary: verbs and their forms, function words, order
+words, and the few open classes (filler nouns, harmless adverbs) it may skip.
+
+Everything else an instruction contains must be a name or a description from the scene
+(`imr.planners.symbolic.scenewords`); a word found in neither is reported, never guessed.
+"""
+
+from __future__ import annotations
+
+from imr.vocabulary import MachineKind, OperationType
+
+
+def words(text: str) -> list[str]:
+    """The words of a space-separated list (how the tables below are written)."""
+    return text.split()
+
+
+T, P, W, B, A = (
+    OperationType.TRANSPORT,
+    OperationType.POLISH,
+    OperationType.WELD,
+    OperationType.BEVEL,
+    OperationType.ASSEMBLE,
+)
+
+#: Base forms of the verbs, by the operation they ask for. Spellings are normalised first
+#: (`VARIANTS`), so British forms need no entry.
+VERBS: dict[str, OperationType] = {
+    **dict.fromkeys(
+        words("polish grind sand buff smooth smoothen deburr burnish hone lap abrade refinish"),
+        P,
+    ),
+    **dict.fromkeys(words("weld tack braze tack-weld spot-weld seam-weld"), W),
+    **dict.fromkeys(words("bevel chamfer"), B),
+    **dict.fromkeys(
+        words(
+            "assemble mount fit attach screw fasten install insert press press-fit bolt rivet "
+            "join connect affix snap clip plug couple"
+        ),
+        A,
+    ),
+    **dict.fromkeys(
+        words(
+            "move place put transport carry bring deliver take transfer load unload offload stack "
+            "drop lay send set position convey shift relocate return remove fetch lift store "
+            "deposit dump feed pick hand pass leave ship dispatch collect grab stow"
+        ),
+        T,
+    ),
+}
+
+#: Forms that the regular rules below get wrong.
+_IRREGULAR: dict[str, tuple[str, ...]] = {
+    "put": ("put", "puts", "putting"),
+    "set": ("set", "sets", "setting"),
+    "take": ("took", "taken", "takes", "taking"),
+    "bring": ("brought", "brings", "bringing"),
+    "lay": ("laid", "lays", "laying"),
+    "send": ("sent", "sends", "sending"),
+    "grind": ("ground", "grinds", "grinding"),
+    "leave": ("left", "leaves", "leaving"),
+    "feed": ("fed", "feeds", "feeding"),
+    "drop": ("dropped", "drops", "dropping"),
+    "fit": ("fit", "fitted", "fits", "fitting"),
+    "transfer": ("transferred", "transfers", "transferring"),
+    "bevel": ("beveled", "bevels", "beveling"),
+    "rivet": ("riveted", "rivets", "riveting"),
+    "ship": ("shipped", "ships", "shipping"),
+    "snap": ("snapped", "snaps", "snapping"),
+    "clip": ("clipped", "clips", "clipping"),
+    "plug": ("plugged", "plugs", "plugging"),
+    "lap": ("lapped", "laps", "lapping"),
+    "grab": ("grabbed", "grabs", "grabbing"),
+}
+
+#: Words with another spelling, mapped to the one the lexicon uses.
+VARIANTS: dict[str, str] = {
+    "bevelled": "beveled",
+    "bevelling": "beveling",
+    "aluminum": "aluminium",
+    "gray": "grey",
+    "center": "centre",
+    "tackweld": "tack-weld",
+    "spotweld": "spot-weld",
+    "pressfit": "press-fit",
+    "workpiece's": "workpiece",
+    "work-piece": "workpiece",
+    "work-pieces": "workpieces",
+    "conveyer": "conveyor",
+    "afterward": "afterwards",
+    "onto": "onto",
+    "firstly": "first",
+    "lastly": "finally",
+}
+
+
+def _regular(base: str) -> tuple[str, ...]:
+    if base.endswith(("s", "sh", "ch", "x", "z", "o")):
+        third = base + "es"
+    elif base.endswith("y") and base[-2:-1] not in "aeiou":
+        third = base[:-1] + "ies"
+    else:
+        third = base + "s"
+    if base.endswith("e") and not base.endswith("ee"):
+        ing, past = base[:-1] + "ing", base + "d"
+    elif base.endswith("y") and base[-2:-1] not in "aeiou":
+        ing, past = base + "ing", base[:-1] + "ied"
+    else:
+        ing, past = base + "ing", base + "ed"
+    return third, ing, past
+
+
+def _forms() -> dict[str, str]:
+    out: dict[str, str] = {}
+    for base in VERBS:
+        out[base] = base
+        for form in _IRREGULAR.get(base, _regular(base)):
+            out.setdefault(form, base)
+    return out
+
+
+#: Every form of every verb -> its base form.
+VERB_FORMS: dict[str, str] = _forms()
+
+#: The state a finished process leaves, by adjective (past participles of the verbs).
+STATE_ADJECTIVES: dict[str, OperationType] = {
+    form: VERBS[base]
+    for form, base in VERB_FORMS.items()
+    if form.endswith(("ed", "ground", "fit")) and VERBS[base] is not T
+}
+
+#: Adjectives that describe a workpiece without narrowing which one it is.
+NEUTRAL_ADJECTIVES = frozenset(
+    words("finished processed completed done treated machined ready worked new incoming single")
+)
+
+#: Nouns naming the process itself: "for polishing", "by welding", "the polishing".
+PROCESS_NOUNS: dict[str, OperationType] = {
+    **{f: VERBS[b] for f, b in VERB_FORMS.items() if f.endswith("ing") and VERBS[b] is not T},
+    "assembly": A,
+    "polish": P,
+    "weld": W,
+    "bevel": B,
+    "chamfer": B,
+}
+
+#: Words every scene may use for a workpiece, whatever its type.
+GENERIC_WORKPIECE_NOUNS = frozenset(
+    words("workpiece part piece item component product object unit blank")
+)
+
+#: Nouns for a part *of* a workpiece: "the edges of the brackets", "the longitudinal seam".
+#: A phrase headed by one of them names no workpiece, so its modifiers may be anything.
+PART_NOUNS = frozenset(
+    words(
+        "edge seam surface face side contour outline joint corner burr top bottom rim border "
+        "perimeter end groove profile area flank line weld bevel chamfer"
+    )
+)
+
+#: How people call each machine kind (besides the words of the machines' ids).
+KIND_NAMES: dict[MachineKind, tuple[str, ...]] = {
+    MachineKind.PALLET: ("pallet", "tray", "rack", "skid"),
+    MachineKind.CONVEYOR_BELT: ("conveyor belt", "conveyor", "belt", "conveyor line", "line"),
+    MachineKind.POLISHING_TABLE: ("polishing table", "polishing station", "polishing cell"),
+    MachineKind.WELDING_TABLE: ("welding table", "welding station", "welding cell"),
+    MachineKind.BEVELING_STATION: ("beveling station", "beveling table", "beveling cell"),
+    MachineKind.ASSEMBLY_FIXTURE: ("assembly fixture", "fixture", "assembly station", "jig"),
+    MachineKind.BIN: ("bin", "box", "container", "crate"),
+    MachineKind.OTHER: (),
+}
+GENERIC_MACHINE_NOUNS = frozenset(words("machine station table cell"))
+
+#: Words for the devices a robot carries: "with the polishing tool" changes nothing.
+DEVICE_WORDS = frozenset(
+    words(
+        "tool gripper gun screwdriver camera torch magnetic vacuum welding polishing beveling "
+        "assembly handheld suction magnet"
+    )
+)
+ROBOT_NOUNS = frozenset(words("robot arm manipulator"))
+
+#: The operations named in messages.
+KNOWN_ACTIONS = "polish, weld, bevel, assemble and moving"
+LLM_HINT = "for free-form instructions configure an LLM (--model or IMR_LLM_MODEL)"
+
+
+def normalise(word: str) -> str:
+    """Lower case, one spelling."""
+    word = word.lower().replace("\u2019", "'")
+    return VARIANTS.get(word, word)
+
+
+def singular(word: str) -> str:
+    """A crude singular, applied alike to the instruction's words and the scene's."""
+    if len(word) <= 3 or word.endswith(("ss", "us", "is")) or not word.endswith("s"):
+        return word
+    if word.endswith("ies") and len(word) > 4:
+        return word[:-3] + "y"
+    if word.endswith(("ches", "shes", "xes", "sses", "zes")):
+        return word[:-2]
+    return word[:-1]
+
+
+def is_plural(word: str) -> bool:
+    return singular(word) != word
+
+
+def verb_form(word: str) -> str | None:
+    """'base', 'ing', 'third' or 'past' for a form of a lexicon verb, else None."""
+    base = VERB_FORMS.get(word)
+    if base is None:
+        return None
+    if word == base:
+        return "base"
+    if word.endswith("ing"):
+        return "ing"
+    if word.endswith("s") and not word.endswith("ed"):
+        return "third"
+    return "past"
+
+
+def is_past_participle(word: str) -> bool:
+    base = VERB_FORMS.get(word)
+    return base is not None and (verb_form(word) == "past" or base in ("put", "set", "fit"))

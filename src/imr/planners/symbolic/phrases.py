@@ -1,0 +1,336 @@
+"""Noun phrases and prepositional phrases.
+
+phrase  := [quantifier] [determiner] ( pronoun | [count] [ordinals] words* [name]
+           [numbers] ) ["'s" part-words | "of" phrase] modifier* [except phrases]
+modifier:= (descriptive-word+ | "that"/"which" copula) prep phrases
+phrases := phrase ( ("," | "and" | "then" | "as well as" | "plus")+ phrase )*
+prep    := preposition ( process-noun | phrases )
+"""
+
+from __future__ import annotations
+
+from typing import cast
+
+from imr.planners.symbolic.function_words import (
+    ADVERBS,
+    BEFORE_THAT,
+    COORDINATORS,
+    COPULAS,
+    DESCRIPTIVE,
+    DETERMINERS,
+    EXCEPT_WORDS,
+    MODALS,
+    NUMBERS,
+    ORDINALS,
+    OTHERS,
+    PARTICLES,
+    POSSESSIVES,
+    PREP_PARTICLES,
+    PREP_ROLES,
+    PRONOUN_WORDS,
+    QUANTIFIER_OF,
+    QUANTIFIERS,
+    RELATIVES,
+    SUBORDINATORS,
+    THEN_WORDS,
+)
+from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, singular, verb_form
+from imr.planners.symbolic.scenewords import SceneWords, trailing_number
+from imr.planners.symbolic.syntax import Cursor, Phrase, Prep, Role
+from imr.planners.symbolic.tokens import Token
+
+_FUNCTION = (
+    DETERMINERS
+    | POSSESSIVES
+    | QUANTIFIERS
+    | frozenset(QUANTIFIER_OF)
+    | PRONOUN_WORDS
+    | frozenset(PREP_ROLES)
+    | COORDINATORS
+    | THEN_WORDS
+    | BEFORE_THAT
+    | frozenset(SUBORDINATORS)
+    | EXCEPT_WORDS
+    | ADVERBS
+    | PARTICLES
+    | PREP_PARTICLES
+    | RELATIVES
+    | frozenset(ORDINALS)
+    | frozenset(NUMBERS)
+    | OTHERS
+    | frozenset({"of", "or", "nor", "'s", "the_rest", "there", "here", "so", "first"})
+)
+
+
+class PhraseParser(Cursor):
+    def __init__(self, text: str, tokens: list[Token], sentence: int, vocab: SceneWords) -> None:
+        super().__init__(text, tokens, sentence)
+        self.vocab = vocab
+
+    # -- word classes --------------------------------------------------------------------
+
+    def is_entity(self, k: int = 0) -> bool:
+        t = self.tok(k)
+        return t is not None and t.entity is not None
+
+    def is_prep(self, k: int = 0) -> bool:
+        return self.word(k) in PREP_ROLES
+
+    def is_verb(self, k: int = 0, forms: tuple[str, ...] = ("base",)) -> bool:
+        """A verb that starts a clause here (not a scene word used as a noun)."""
+        w = self.word(k)
+        if verb_form(w) not in forms:
+            return False
+        if singular(w) not in self.vocab.vocabulary:
+            return True
+        return self.starts_phrase(k + 1) or self.is_prep(k + 1) or self.word(k + 1) in PARTICLES
+
+    def is_content(self, k: int = 0) -> bool:
+        t = self.tok(k)
+        if t is None or t.entity is not None or not t.is_word:
+            return False
+        w = t.word
+        if w in _FUNCTION or w.isdigit() or w in MODALS - {"be"}:
+            return False
+        if w in DESCRIPTIVE and (self.is_prep(k + 1) or self.word(k + 1) in DESCRIPTIVE):
+            return False
+        form = verb_form(w)
+        return form not in ("base", "third") or singular(w) in self.vocab.vocabulary
+
+    def starts_phrase(self, k: int = 0) -> bool:
+        t = self.tok(k)
+        if t is None:
+            return False
+        if t.entity is not None:
+            return True
+        w = t.word
+        if w in ("that", "this") and self.is_prep(k + 1):
+            return False
+        return (
+            w in DETERMINERS
+            or w in POSSESSIVES
+            or w in QUANTIFIERS
+            or w in QUANTIFIER_OF
+            or w in PRONOUN_WORDS
+            or w in NUMBERS
+            or w in OTHERS
+            or w == "the_rest"
+            or w.isdigit()
+            or self.is_content(k)
+        )
+
+    # -- phrases -------------------------------------------------------------------------
+
+    def phrase(self) -> Phrase:
+        first = self.tok()
+        assert first is not None
+        ph = Phrase(first.start, first.end, "")
+        self._leading(ph)
+        head = self.tok()
+        if not self._pronoun(ph):
+            self._body(ph)
+        body_end = self.tokens[self.pos - 1].end
+        ph = self._trailing(ph)
+        last = self.tokens[self.pos - 1]
+        ph.end = max(ph.end, last.end)
+        ph.text = self.span_text(ph.start, ph.end)
+        start = head.start if head is not None and head.start < body_end else ph.start
+        ph.name = self.span_text(start, body_end)
+        return ph
+
+    def _leading(self, ph: Phrase) -> None:
+        while True:
+            w = self.word()
+            if w in QUANTIFIER_OF and ph.quantifier is None:
+                ph.quantifier = QUANTIFIER_OF[w]
+            elif w in QUANTIFIERS and ph.quantifier is None and ph.determiner is None:
+                ph.quantifier = w
+            elif w in POSSESSIVES and ph.determiner is None:
+                ph.determiner = w
+            elif w in DETERMINERS and ph.determiner is None:
+                if w in ("this", "that", "these", "those") and not (
+                    self.is_content(1) or self.is_entity(1)
+                ):
+                    return
+                ph.determiner = w
+            else:
+                return
+            self.take()
+
+    def _pronoun(self, ph: Phrase) -> bool:
+        w = self.word()
+        if w in PRONOUN_WORDS and not (w in DETERMINERS and ph.determiner):
+            ph.pronoun = "each" if w == "each_one" else ("all" if w == "everything" else w)
+            self.take()
+            return True
+        if w in ("the_rest", "others") or (w == "rest" and ph.determiner == "the"):
+            ph.others = True
+            ph.pronoun = "others"
+            self.take()
+            return True
+        return False
+
+    def _body(self, ph: Phrase) -> None:
+        w = self.word()
+        if w in ("other", "remaining"):
+            ph.others = True
+            self.take()
+            w = self.word()
+        if (w in NUMBERS or w.isdigit()) and not self.is_prep(1):
+            ph.count = NUMBERS.get(w) or int(w)
+            self.take()
+        if ph.determiner or ph.quantifier:
+            while self.word() in ORDINALS:
+                ph.ordinals.append(ORDINALS[self.take().word])
+                if self.word() in ("and", ",") and self.word(1) in ORDINALS:
+                    self.take()
+            w = self.word()
+            if ph.ordinals and (w in NUMBERS or w.isdigit()):
+                ph.count = NUMBERS.get(w) or int(w)
+                self.take()
+        if self.word() in ("other", "remaining", "others"):
+            ph.others = True
+            self.take()
+        while self.is_content() and not (ph.words and self._letter()):
+            ph.words.append(self.take().word)
+        t = self.tok()
+        if t is not None and t.entity is not None:
+            ph.entity = t.entity
+            self.take()
+            own = self.vocab.words_of(t.entity.id)  # "the Outfeed conveyor", "W1 plate"
+            while self.is_content() and singular(self.word()) in own:
+                self.take()
+            if self.word().isdigit():  # "Pallet 3" where the scene has only "Pallet"
+                ph.numbers.append(self.take().word)
+            if self.word() in ("to", "through", "-", "until") and self._range(t, self.tok(1)):
+                self.take()
+                ph.until = self.take().entity
+        elif ph.words:
+            self._numbers(ph)
+        if not (ph.words or ph.entity or ph.ordinals or ph.count or ph.others):
+            if ph.quantifier is not None:
+                ph.pronoun = ph.quantifier
+            elif ph.determiner in ("these", "those", "this", "that"):
+                ph.pronoun = ph.determiner
+            else:
+                raise self.fail()
+
+    @staticmethod
+    def _range(first: Token, last: Token | None) -> bool:
+        """'W1 to W3': two workpiece ids of one series, in increasing order."""
+        if last is None or first.entity is None or last.entity is None:
+            return False
+        if first.entity.kind != "workpiece" or last.entity.kind != "workpiece":
+            return False
+        a, b = trailing_number(first.entity.id), trailing_number(last.entity.id)
+        return a is not None and b is not None and a[0] == b[0] and int(a[1]) < int(b[1])
+
+    def _letter(self, k: int = 0) -> bool:
+        """A capital letter after a noun names one of a series: "table A", "bin B"."""
+        t = self.tok(k)
+        return t is not None and len(t.text) == 1 and t.text.isupper() and t.text.isalpha()
+
+    def _numbers(self, ph: Phrase) -> None:
+        while self._letter() and not self.starts_phrase(1):
+            ph.numbers.append(self.take().word)
+            if self.word() in (",", "and") and self._letter(1):
+                self.take()
+        while self.word().isdigit() or (self.word() in NUMBERS and ph.words):
+            w = self.take().word
+            ph.numbers.append(str(NUMBERS.get(w, w)))
+            if self.word() in (",", "and") and self.word(1).isdigit():
+                self.take()
+            elif self.word() in ("to", "through", "-") and self.word(1).isdigit():
+                self.take()
+                low, high = int(ph.numbers[-1]), int(self.take().word)
+                ph.numbers += [str(n) for n in range(low + 1, high + 1)]
+
+    def _trailing(self, ph: Phrase) -> Phrase:
+        if self.word() == "'s":
+            ph.end = self.take().start
+            ph.text = self.span_text(ph.start, ph.end)
+            part = Phrase(ph.start, ph.end, "", of=ph)
+            while self.is_content():
+                part.words.append(self.take().word)
+            ph = part
+        elif self.word() == "of" and (
+            (ph.words and singular(ph.words[-1]) in PART_NOUNS) or ph.count or ph.ordinals
+        ):
+            self.take()
+            ph.of = self.phrase()
+        while True:
+            w = self.word()
+            if w in DESCRIPTIVE:
+                while self.word() in DESCRIPTIVE or self.word() in ADVERBS:
+                    self.take()
+                if not self.is_prep():
+                    raise self.fail()
+                ph.modifiers.append(self.prep(descriptive=True))
+            elif w in RELATIVES and self.word(1) in COPULAS:
+                self.take()
+                self.take()
+                while self.word() in DESCRIPTIVE or self.word() in ADVERBS:
+                    self.take()
+                if not self.is_prep():
+                    raise self.fail()
+                ph.modifiers.append(self.prep(descriptive=True))
+            elif w in EXCEPT_WORDS and self.starts_phrase(1) and self.word(1) != "first":
+                self.take()
+                ph.excluded += self.phrases()
+            else:
+                return ph
+
+    def phrases(self, alike: bool = False) -> list[Phrase]:
+        """Coordinated phrases; with `alike`, only phrases that name the same kind of thing
+        (so that "to the belt and W2 to the bin" leaves "W2" to a new clause)."""
+        out = [self.phrase()]
+        while True:
+            save = self.pos
+            seps = 0
+            while self.word() in {",", "then"} | COORDINATORS:
+                self.take()
+                seps += 1
+            if seps and self.starts_phrase() and not self.is_verb() and not self._unknown():
+                nxt = self.phrase()
+                if not alike or self._kind(nxt) in (None, self._kind(out[0])):
+                    out.append(nxt)
+                    continue
+            self.pos = save
+            return out
+
+    def _unknown(self) -> bool:
+        """A word neither of the lexicon nor of the scene: after "and", an unknown verb
+        more likely than a noun ("polish the plates and then paint them")."""
+        t = self.tok()
+        return (
+            t is not None
+            and t.entity is None
+            and self.is_content()
+            and singular(t.word) not in self.vocab.vocabulary
+            and bool(self.vocab.unknown([t.word]))
+            and not any(c.isdigit() for c in t.word)  # "W7" is a name, if an unknown one
+        )
+
+    def _kind(self, ph: Phrase) -> str | None:
+        """'workpiece' or 'machine' when a phrase plainly names one, else None."""
+        if ph.entity is not None:
+            return ph.entity.kind
+        if not ph.words:
+            return "workpiece" if ph.pronoun else None
+        wp = self.vocab.workpieces_matching(ph.words) is not None
+        machine = self.vocab.machines_matching(ph.words) is not None
+        return None if wp == machine else ("workpiece" if wp else "machine")
+
+    def prep(self, follows: int = 0, descriptive: bool = False) -> Prep:
+        t = self.take()
+        role = cast(Role, PREP_ROLES[t.word])
+        pp = Prep(role, t.word, t.start, t.end, follows=follows, descriptive=descriptive)
+        if role in ("by", "for") and self.word() in PROCESS_NOUNS:
+            pp.process = PROCESS_NOUNS[self.word()]
+            pp.end = self.take().end
+            return pp
+        if not self.starts_phrase():
+            raise self.fail()
+        pp.targets = self.phrases(alike=True)
+        pp.end = self.tokens[self.pos - 1].end
+        return pp

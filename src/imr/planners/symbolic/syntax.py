@@ -1,0 +1,138 @@
+"""What the parser makes of an instruction: clauses of verbs, noun phrases and
+prepositional phrases, still in words (resolving them against the scene comes later)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from imr.errors import InstructionError
+from imr.planners.symbolic.lexicon import KNOWN_ACTIONS, LLM_HINT
+from imr.planners.symbolic.tokens import Entity, Token
+from imr.vocabulary import OperationType
+
+Role = Literal["goal", "loc", "source", "via", "with", "by", "for"]
+
+
+@dataclass
+class Phrase:
+    """A noun phrase: a name, a pronoun, or a description ("the three steel plates")."""
+
+    start: int  # character offsets in the instruction
+    end: int
+    text: str
+    entity: Entity | None = None
+    pronoun: str | None = None  # "it", "them", "each", "both", "all", ...
+    words: list[str] = field(default_factory=list)  # normalised content words
+    determiner: str | None = None  # the, a, an, this, these, those, its, their
+    quantifier: str | None = None  # all, each, every, both, any, either
+    count: int | None = None
+    ordinals: list[int] = field(default_factory=list)  # 1-based; -1 is "last"
+    numbers: list[str] = field(default_factory=list)  # "workpieces 1 and 2"
+    of: Phrase | None = None  # "the edges of <of>", "<of>'s surface"
+    modifiers: list[Prep] = field(default_factory=list)  # "clamped in the fixture"
+    excluded: list[Phrase] = field(default_factory=list)  # "all plates except W2"
+    others: bool = False  # "the other plates", "the rest"
+    until: Entity | None = None  # "W1 to W3", "W1-W3": the last of a range
+    name: str = ""  # the text without its determiner: "oven" of "the oven"
+
+    @property
+    def possessive(self) -> bool:
+        return self.determiner in ("its", "their")
+
+
+@dataclass
+class Prep:
+    role: Role
+    word: str
+    start: int
+    end: int
+    targets: list[Phrase] = field(default_factory=list)
+    process: OperationType | None = None  # "for polishing", "by welding"
+    follows: int = 0  # how many object phrases precede it
+    descriptive: bool = False  # where something is, not where it goes
+
+
+@dataclass
+class Verb:
+    base: str
+    op: OperationType
+    text: str
+
+
+@dataclass
+class Clause:
+    verbs: list[Verb]
+    objects: list[Phrase]
+    preps: list[Prep]
+    start: int
+    end: int
+    sentence: int
+    topic: list[Phrase] | None = None
+    topic_preps: list[Prep] = field(default_factory=list)
+    together: bool = False
+
+
+@dataclass
+class Parsed:
+    """Clauses in the order they were written, and the order they are to happen in."""
+
+    text: str
+    clauses: list[Clause]
+    order: list[int]
+    sentences: list[tuple[int, int]]  # character span of each sentence
+
+
+def quoted(text: str, start: int, end: int) -> str:
+    return '"' + " ".join(text[start:end].split()) + '"'
+
+
+def not_understood(words: list[str], where: str, verb: bool = False) -> InstructionError:
+    shown = ", ".join(f"'{w}'" for w in words)
+    hint = f": known actions are {KNOWN_ACTIONS}; {LLM_HINT}" if verb else f"; {LLM_HINT}"
+    return InstructionError(f"cannot understand {shown} in {where}{hint}")
+
+
+class Cursor:
+    """A position in one sentence's tokens, with the instruction text for messages."""
+
+    def __init__(self, text: str, tokens: list[Token], sentence: int) -> None:
+        self.text = text
+        self.tokens = tokens
+        self.pos = 0
+        self.sentence = sentence
+
+    def tok(self, k: int = 0) -> Token | None:
+        i = self.pos + k
+        return self.tokens[i] if 0 <= i < len(self.tokens) else None
+
+    def word(self, k: int = 0) -> str:
+        t = self.tok(k)
+        return "" if t is None or t.entity is not None else t.word
+
+    def at_end(self) -> bool:
+        return self.pos >= len(self.tokens)
+
+    def take(self) -> Token:
+        t = self.tokens[self.pos]
+        self.pos += 1
+        return t
+
+    def where(self) -> str:
+        if not self.tokens:
+            return '""'
+        return quoted(self.text, self.tokens[0].start, self.tokens[-1].end)
+
+    def span_text(self, start: int, end: int) -> str:
+        return " ".join(self.text[start:end].split())
+
+    def fail(self, verb: bool = False) -> InstructionError:
+        """The words from here to the next comma or connective, as not understood."""
+        words: list[str] = []
+        for t in self.tokens[self.pos :]:
+            if t.word in {",", ":", "and", "then"} and words:
+                break
+            words.append(t.text)
+            if verb:
+                break
+        return not_understood(words or ["(nothing)"], self.where(), verb)
