@@ -3,8 +3,6 @@ model) and `auto` (imr when an LLM is configured, otherwise symbolic)."""
 
 from __future__ import annotations
 
-import importlib
-
 from imr.errors import UnknownNameError
 from imr.llm import LLM
 from imr.planners.base import Planner, PlanResult
@@ -25,9 +23,9 @@ def get_planner(name: str, llm: LLM | None = None) -> Planner:
         if llm is None:
             raise ModelError("the imr planner needs a model: pass --model or set IMR_LLM_MODEL")
         return ImrPlanner(llm)
-    symbolic = importlib.import_module("imr.planners.symbolic")
-    planner: Planner = symbolic.SymbolicPlanner()
-    return planner
+    from imr.planners.symbolic import SymbolicPlanner
+
+    return SymbolicPlanner()
 
 
 __all__ = ["PLANNERS", "PlanResult", "Planner", "get_planner"]
