@@ -4,9 +4,11 @@ scored row (all zeros, with the error), never a crashed benchmark."""
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -24,6 +26,8 @@ from imr.bench.metrics import (
 )
 from imr.errors import ModelError
 from imr.llm import LLMConfig, OpenAIBackend
+from imr.pipeline import RunResult
+from imr.report.run_files import write_run
 
 
 class TaskRecord(BaseModel):
@@ -48,6 +52,7 @@ class TaskRecord(BaseModel):
     tokens: int = 0
     wall_time: float = 0.0
     details: dict[str, Any] = Field(default_factory=dict)
+    run_dir: str | None = None  # the task's run files and report, relative to the bench's --out
 
 
 def _reason(task: BenchTask, run: MethodRun, oc: float, se: float, gcr: float) -> str | None:
@@ -94,7 +99,11 @@ def score(
 
 
 def run_one(
-    method_name: str, task: BenchTask, dataset: Dataset, llm_config: LLMConfig | None
+    method_name: str,
+    task: BenchTask,
+    dataset: Dataset,
+    llm_config: LLMConfig | None,
+    runs_dir: Path | None = None,
 ) -> TaskRecord:
     method = get_method(method_name)
     began = time.perf_counter()
@@ -104,7 +113,20 @@ def run_one(
     except Exception as exc:  # a failing case is a scored row, not a crashed benchmark
         run = MethodRun(failure=f"internal: {type(exc).__name__}: {exc}")
     usage = llm.usage.to_json() if llm is not None else {}
-    return score(method_name, task, run, usage, time.perf_counter() - began)
+    record = score(method_name, task, run, usage, time.perf_counter() - began)
+    if runs_dir is not None and run.result is not None:
+        record.run_dir = keep_run(run.result, runs_dir / method_name / task.id, runs_dir.parent)
+    return record
+
+
+_FILES = threading.Lock()  # the run files' Gantt chart is drawn with pyplot, one at a time
+
+
+def keep_run(result: RunResult, where: Path, root: Path) -> str:
+    """Write a task's run files and report to `where`; the path relative to `root`."""
+    with _FILES:
+        write_run(result, where)
+    return where.relative_to(root).as_posix()
 
 
 def run_bench(
@@ -114,15 +136,21 @@ def run_bench(
     llm_config: LLMConfig | None,
     jobs: int = 2,
     on_record: Callable[[TaskRecord], None] | None = None,
+    runs_dir: Path | None = None,
 ) -> list[TaskRecord]:
-    """Every method on every task, `jobs` at a time; records in (method, task) order."""
+    """Every method on every task, `jobs` at a time; records in (method, task) order. With
+    `runs_dir`, each task's run files and report go to runs_dir/<method>/<task>/."""
     for name in methods:
         if get_method(name).uses_llm and (llm_config is None or not llm_config.configured):
             raise ModelError(f"method {name!r} needs a model: pass --model or set IMR_LLM_MODEL")
     order = {(m, t.id): i for i, (m, t) in enumerate((m, t) for m in methods for t in tasks)}
     records: list[TaskRecord] = []
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = [pool.submit(run_one, m, t, dataset, llm_config) for m in methods for t in tasks]
+        futures = [
+            pool.submit(run_one, m, t, dataset, llm_config, runs_dir)
+            for m in methods
+            for t in tasks
+        ]
         for future in as_completed(futures):
             record = future.result()
             records.append(record)

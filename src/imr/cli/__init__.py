@@ -7,6 +7,7 @@ from imr.cli import (  # noqa: F401 (registers the commands)
     execution,
     inputs,
     program,
+    report,
     run,
     scheduling,
     tree,

@@ -17,6 +17,7 @@ from imr.bench.runner import TaskRecord, run_bench
 from imr.cli.app import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.errors import UserError
+from imr.report.bench_html import build_bench_report
 
 bench_app = typer.Typer(
     help="IMR-Bench: run methods, list and show tasks.", invoke_without_command=True
@@ -81,7 +82,8 @@ def bench(
     with Progress(*columns, console=err, transient=not err.is_terminal) as bar:
         progress = bar.add_task("benchmark", total=len(tasks) * len(methods))
         records = run_bench(dataset, methods, tasks, config if config.configured else None, jobs,
-                            lambda r: bar.update(progress, advance=1, description=f"{r.method} {r.task}"))  # fmt: skip
+                            lambda r: bar.update(progress, advance=1, description=f"{r.method} {r.task}"),
+                            runs_dir=out_dir / "runs" if out_dir is not None else None)  # fmt: skip
     out.print(_summary_table(records))
     failed = [r for r in records if r.sr < 1]
     for r in failed[:20]:
@@ -94,7 +96,9 @@ def bench(
         (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
         (out_dir / "table.md").write_text(markdown_table(records, PAPER_TABLE_I))
         sr_chart(records, out_dir / "sr.png")
-        out.print(f"wrote records.jsonl, summary.json, table.md and sr.png to {out_dir}")
+        build_bench_report(out_dir)
+        files = "records.jsonl, summary.json, table.md, sr.png, report.html"
+        out.print(f"wrote {files} and each task's run files (runs/) to {out_dir}")
 
 
 @bench_app.command("list")

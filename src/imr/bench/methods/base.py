@@ -27,11 +27,13 @@ class MethodRun:
     execution: ExecutionResult | None = None
     failure: str | None = None  # "stage: reason" when the method stopped early
     details: dict[str, Any] = field(default_factory=dict)
+    result: RunResult | None = None  # the run as far as it got, for its run files and report
 
     @classmethod
     def from_pipeline(cls, result: RunResult) -> MethodRun:
         """What a run of `imr.pipeline` produced, as far as it got."""
-        run = cls(plan=result.planned.plan if result.planned else None, execution=result.execution)
+        plan = result.planned.plan if result.planned else None
+        run = cls(plan=plan, execution=result.execution, result=result)
         if result.f is not None and result.solved is not None:
             run.allocation = result.f.schedule.allocation
             run.feasible = True  # solve() passed it through the checker

@@ -11,6 +11,8 @@ from imr.execution import execute
 from imr.graph import build_graph
 from imr.graph.schedule_graph import orient
 from imr.llm import LLM
+from imr.pipeline import RunOptions, RunResult
+from imr.planners.base import PlanResult
 from imr.process_tree import default_tree
 from imr.programs import generate_program, render_program
 from imr.scene.models import Scene
@@ -23,13 +25,16 @@ class OracleMethod:
 
     def run(self, task: BenchTask, scene: Scene, llm: LLM | None) -> MethodRun:
         plan = task.ground_truth.plan
-        outcome = MethodRun(plan=plan)
         graph = build_graph(scene, plan)
-        result = solve(graph, "cpsat", SolverOptions(time_limit=30))
+        options = RunOptions(planner="ground truth", solver="cpsat")
+        planned = PlanResult("ground truth", plan)
+        record = RunResult(scene, task.instruction, options, planned=planned, graph=graph)
+        outcome = MethodRun(plan=plan, result=record)
+        result = record.solved = solve(graph, "cpsat", SolverOptions(time_limit=30))
         if result.schedule is None:
             outcome.failure = f"schedule: {result.status.value}: {result.message}"
             return outcome
-        f = orient(graph, result.schedule)
+        f = record.f = orient(graph, result.schedule)
         outcome.allocation = f.schedule.allocation
         outcome.feasible, outcome.makespan = True, result.makespan
         outcome.details["schedule_status"] = result.status.value
@@ -39,6 +44,8 @@ class OracleMethod:
             )
         except ImrError as exc:
             outcome.failure = f"program: {exc}"
+            record.error, record.failed_stage = exc, "program"
             return outcome
-        outcome.execution = execute(scene, f, source)
+        record.program = source
+        outcome.execution = record.execution = execute(scene, f, source)
         return outcome
