@@ -171,6 +171,15 @@ def assert_not_blank(page: Any) -> None:
     assert (pixels.min(axis=(0, 1)) != pixels.max(axis=(0, 1))).any()  # more than one colour
 
 
+def timeline(page: Any) -> dict[str, list[str]]:
+    """The per-robot timeline table, blank cells (after Finish) left out."""
+    return dict(
+        page.evaluate("""() => Object.fromEntries([...document.querySelectorAll(
+        'table.timeline tbody tr')].map(tr => [tr.dataset.robot,
+        [...tr.querySelectorAll('td')].map(td => td.textContent).filter(t => t)]))""")
+    )
+
+
 def slide(opened: Opened, key: str) -> dict[str, Any]:
     opened.page.locator("#step-slider").press(key)
     return opened.state()
@@ -188,10 +197,7 @@ def test_the_polishing_report_shows_the_papers_schedule_and_timeline(
     assert "goal reached 6/6" in page.inner_text("#verdict")
     assert page.get_attribute("#makespan", "data-makespan") == "6"
     assert page.locator("#gantt g.bar").count() == 9
-    timeline = page.evaluate("""() => Object.fromEntries([...document.querySelectorAll(
-        'table.timeline tbody tr')].map(tr => [tr.dataset.robot,
-        [...tr.querySelectorAll('td')].map(td => td.textContent).filter(t => t)]))""")
-    assert timeline == PAPER_TIMELINE
+    assert timeline(page) == PAPER_TIMELINE
     assert page.locator("table.timeline thead th").count() == 1 + 6
     # G and F in the paper's style: S, T and a row per workpiece; D_M and D_R dotted.
     assert page.locator("#graph-G g.vertex").count() == 9 + 2
@@ -227,6 +233,19 @@ def test_the_polishing_report_shows_the_papers_schedule_and_timeline(
     opened.check_offline_and_clean()
     for name in (*FIGURES, "gantt.png"):
         assert (runs["good"] / name).read_bytes()[:4] == b"\x89PNG", name
+
+
+def test_the_offline_example_run_writes_its_report(browser: Any, tmp_path: Path) -> None:
+    """`imr run --example polishing --out DIR`: the symbolic planner, no model."""
+    out = tmp_path / "run"
+    done = CliRunner().invoke(app, ["run", "--example", "polishing", "--out", str(out)])
+    assert done.exit_code == 0, done.stderr
+    opened = open_report(browser, out / "report.html")
+    assert_sections(opened.page, SECTIONS)
+    assert timeline(opened.page) == PAPER_TIMELINE
+    assert "symbolic" in opened.page.inner_text("#plan")
+    assert slide(opened, "End")["where"] == {w: "Conveyor belt" for w in ("W1", "W2", "W3")}
+    opened.check_offline_and_clean()
 
 
 def test_a_program_error_is_reported_in_plain_words(browser: Any, runs: dict[str, Path]) -> None:

@@ -4,19 +4,23 @@ matplotlib's object API only (no pyplot state), so figures can be drawn from any
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, FancyArrowPatch, FancyBboxPatch, Polygon
+from matplotlib.patches import Circle, FancyBboxPatch, Polygon
 
 from imr.report.layout import (
     ARC_COLOURS,
     NODE_FILL,
     NODE_STROKE,
+    XY,
     bend,
     convex_hull,
+    curve,
     graph_layout,
 )
 from imr.report.load import RunFiles
@@ -99,28 +103,25 @@ def graph_png(doc: dict[str, Any], which: str, allocation: dict[str, str], path:
             *(doc.get("machine_disjunctive") or []),
             *(doc.get("robot_disjunctive") or []),
         ]
+    curves: dict[str, list[list[XY]]] = {}
+    heads: dict[str, list[list[XY]]] = {}
     for arc in arcs:
         a, b = layout.pos.get(str(arc["from"])), layout.pos.get(str(arc["to"]))
         if a is None or b is None:
             continue
         kind = style_of(arc)
         offset = bend(a, b, layout, SIDE.get(kind, 1.0), 0.0 if kind == "conjunctive" else 0.12)
-        length = ((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2) ** 0.5 or 1.0
-        directed = which == "F" or kind == "conjunctive"
-        ax.add_patch(
-            FancyArrowPatch(
-                a,
-                b,
-                connectionstyle=f"arc3,rad={-2 * offset / length:.3f}",
-                arrowstyle="-|>" if directed else "-",
-                mutation_scale=10,
-                color=ARC_COLOURS.get(kind, "#000"),
-                linestyle=LINESTYLE.get(kind, "-"),
-                linewidth=1.2,
-                shrinkA=layout.radius,
-                shrinkB=layout.radius,
-            )
-        )
+        start, control, end = curve(a, b, offset, layout.radius)
+        curves.setdefault(kind, []).append(_bezier(start, control, end))
+        if which == "F" or kind == "conjunctive":
+            heads.setdefault(kind, []).append(_head(control, end))
+    # One collection per kind of arc: thousands of edges draw in well under a second.
+    for kind, lines in curves.items():
+        c = ARC_COLOURS.get(kind, "#000")
+        ax.add_collection(LineCollection(lines, colors=c, linewidths=1.1,
+                                         linestyles=LINESTYLE.get(kind, "-")))  # fmt: skip
+        if kind in heads:
+            ax.add_collection(PolyCollection(heads[kind], facecolors=c, edgecolors=c))
     vertices = {str(v["id"]): v for v in doc.get("vertices") or []}
     for nid, (x, y) in layout.pos.items():
         ax.add_patch(
@@ -142,6 +143,22 @@ def graph_png(doc: dict[str, Any], which: str, allocation: dict[str, str], path:
         ax.text(4, layout.row_y(i), wp, ha="left", va="center", fontsize=7)
     fig.savefig(path, dpi=DPI)
     return path
+
+
+def _bezier(a: XY, c: XY, b: XY, n: int = 16) -> list[XY]:
+    ts = [i / n for i in range(n + 1)]
+    return [((1 - t) ** 2 * a[0] + 2 * (1 - t) * t * c[0] + t * t * b[0],
+             (1 - t) ** 2 * a[1] + 2 * (1 - t) * t * c[1] + t * t * b[1]) for t in ts]  # fmt: skip
+
+
+def _head(control: XY, tip: XY, size: float = 8.0) -> list[XY]:
+    """An arrowhead at `tip`, pointing along the curve's last tangent (from `control`)."""
+    dx, dy = tip[0] - control[0], tip[1] - control[1]
+    d = math.hypot(dx, dy) or 1.0
+    ux, uy = dx / d, dy / d
+    base = (tip[0] - ux * size, tip[1] - uy * size)
+    return [tip, (base[0] - uy * size / 2.5, base[1] + ux * size / 2.5),
+            (base[0] + uy * size / 2.5, base[1] - ux * size / 2.5)]  # fmt: skip
 
 
 def write_figures(files: RunFiles, drawing: CellDrawing | None, out: Path) -> list[Path]:

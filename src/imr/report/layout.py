@@ -178,16 +178,7 @@ def graph_layout(doc: dict[str, Any], dx: float = 92.0, dy: float = 78.0) -> Gra
         tail, head = str(arc["from"]), str(arc["to"])
         if tail in ids and head in ids and not is_partner(arc):
             preds[head].append(tail)
-    column: dict[str, int] = {}
-
-    def col(v: str, seen: frozenset[str] = frozenset()) -> int:
-        if v not in column:
-            before = [col(p, seen | {v}) for p in preds[v] if p not in seen]
-            column[v] = 1 + max(before, default=0)
-        return column[v]
-
-    for v in vertices:
-        col(str(v["id"]))
+    column = _columns(preds)
     last = max(column.values(), default=0) + 1
     margin, left = 40.0, 40.0 + ROW_LABELS
     height = 2 * margin + max(len(rows) - 1, 0) * dy
@@ -198,6 +189,27 @@ def graph_layout(doc: dict[str, Any], dx: float = 92.0, dy: float = 78.0) -> Gra
     pos[source] = (left, height / 2)
     pos[terminal] = (left + last * dx, height / 2)
     return GraphLayout(pos, rows, left + margin + last * dx, height, dy=dy)
+
+
+def _columns(preds: dict[str, list[str]]) -> dict[str, int]:
+    """1 + the longest chain of predecessors, in topological order (any cycle is cut)."""
+    column: dict[str, int] = {}
+    waiting = {v: len(set(p)) for v, p in preds.items()}
+    after: dict[str, set[str]] = {v: set() for v in preds}
+    for v, ps in preds.items():
+        for p in ps:
+            after[p].add(v)
+    ready = [v for v, n in waiting.items() if n == 0]
+    while ready or len(column) < len(preds):
+        if not ready:  # a cycle: take the first vertex left, as if its missing preds were done
+            ready = [next(v for v in preds if v not in column)]
+        v = ready.pop()
+        column[v] = 1 + max((column[p] for p in preds[v] if p in column), default=0)
+        for w in after[v]:
+            waiting[w] -= 1
+            if waiting[w] == 0 and w not in column:
+                ready.append(w)
+    return column
 
 
 def bend(a: XY, b: XY, layout: GraphLayout, side: float, least: float = 0.12) -> float:

@@ -129,6 +129,11 @@ def graphs_section(files: RunFiles) -> str:
         f"|D_M| = {len(g.get('machine_disjunctive') or [])}, "
         f"|D_R| = {len(g.get('robot_disjunctive') or [])}"
     )
+    if any(v.get("robot") is None for v in g.get("vertices") or []):
+        counts += (
+            ". The plan leaves robots to the solver (a flexible plan): a robot in brackets is "
+            "the only one able to do the operation, and D_R appears once F fixes the robots"
+        )
     svg_g, note_g = graph_svg(g, "G", files.allocation)
     parts = [
         "<h3>Disjunctive graph G</h3>",

@@ -139,8 +139,12 @@ def graph_svg(doc: dict[str, Any], which: str, allocation: dict[str, str]) -> tu
             continue
         robot = allocation.get(nid) if which == "F" else v.get("robot")
         where = v["machine_1"] + (f" → {v['machine_2']}" if v.get("machine_2") else "")
-        tip = f"{nid}: {v['type']} {v['workpiece']} ({where}), robot {robot or 'to be chosen'}"
-        parts.append(_node(nid, xy, short(robot) if robot else "?", tip, False, layout.radius))
+        choice = ", ".join(v.get("candidates") or []) or "none"
+        tip = f"{nid}: {v['type']} {v['workpiece']} ({where}), robot "
+        tip += robot or f"to be chosen by the solver among: {choice}"
+        sub = short(robot) if robot else ("?" if len(v.get("candidates") or []) != 1 else
+                                          f"({short(v['candidates'][0])})")  # fmt: skip
+        parts.append(_node(nid, xy, sub, tip, False, layout.radius))
     parts.append("</svg>")
     return "\n".join(parts), note
 
