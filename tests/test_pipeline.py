@@ -147,3 +147,43 @@ def test_offline_without_a_cached_answer_fails_clearly(
         .splitlines()[-1]
         .startswith("error: plan: --offline: no cached answer")
     )
+
+
+def _bundled_cells() -> list[Any]:
+    from imr import examples
+    from imr.programs.examples import bundled_examples_dir
+
+    cells = [
+        (
+            name,
+            examples.example_file(name, "scene.json"),
+            examples.example_file(name, "instruction.txt").read_text(),
+        )
+        for name in examples.names()
+    ]
+    for folder in sorted(p for p in bundled_examples_dir().iterdir() if p.is_dir()):
+        cells.append((folder.name, folder / "scene.json", (folder / "instruction.txt").read_text()))
+    return cells
+
+
+@pytest.mark.parametrize(
+    ("name", "scene", "instruction"),
+    _bundled_cells(),
+    ids=lambda v: v if isinstance(v, str) and "/" not in v and len(v) < 40 else "",
+)
+def test_offline_runs_on_every_bundled_scene_reach_every_goal(
+    name: str, scene: Path, instruction: str, tmp_path: Path
+) -> None:
+    """No LLM configured: the symbolic planner, the exact solver's choice of robots and the
+    deterministic program; every goal state is reached and the files load back."""
+    out = tmp_path / name
+    result = invoke("run", str(scene), instruction.strip(), "--out", str(out))
+    assert result.exit_code == 0, result.stderr
+    assert "planner: symbolic (the offline default" in result.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ok"] and summary["missed"] == [] and summary["goal"]
+    loaded = load_scene(out / "scene.json")
+    plan = load_plan(out / "plan.json", loaded)
+    assert len(plan.allocations) == len(plan.operations) == summary["operations"]
+    assert parse_program((out / "program.py").read_text()).calls
+    assert json.loads((out / "status.json").read_text())["reached"] == summary["goal"]
