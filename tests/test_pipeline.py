@@ -187,3 +187,19 @@ def test_offline_runs_on_every_bundled_scene_reach_every_goal(
     assert len(plan.allocations) == len(plan.operations) == summary["operations"]
     assert parse_program((out / "program.py").read_text()).calls
     assert json.loads((out / "status.json").read_text())["reached"] == summary["goal"]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "says"),
+    [
+        ("Paint the plates red.", "cannot understand"),
+        ("Polish W9 and put it on the conveyor belt.", "W9"),
+        ("   ", "the instruction is empty"),
+    ],
+)
+def test_a_bad_instruction_is_one_clear_line(instruction: str, says: str) -> None:
+    result = invoke("run", str(example_file("polishing", "scene.json")), instruction)
+    assert result.exit_code == 1
+    assert "Traceback" not in result.stderr + result.stdout
+    last = result.stderr.strip().splitlines()[-1]
+    assert last.startswith("error: ") and says in last
