@@ -8,7 +8,6 @@ still shown, highlighted as far as its tokens go.
 
 from __future__ import annotations
 
-import ast
 import keyword
 import re
 from dataclasses import dataclass, field
@@ -20,6 +19,8 @@ from imr.skills import SKILLS
 _PATH = re.compile(r"#\s*(?:Path in process tree:\s*)?Start\s*->\s*(.*?)\s*->\s*End\.?\s*$")
 _NODE = re.compile(r"#\s*Node\s+(\d+)\.\s*(.*)$")
 _DEF = re.compile(r"^def\s+([A-Za-z_]\w*)\s*\(")
+_TOP_CALL = re.compile(r"^(?!def\b|class\b)([A-Za-z_]\w*)\s*\(")
+_CALL = re.compile(r"\b(?!(?:if|for|while|return|not|and|or|in|print)\b)([A-Za-z_]\w*)\s*\(")
 _TOKEN = re.compile(
     r"(?P<com>#.*)"
     r"|(?P<str>[rRbBuUfF]{0,2}(?:'''|\"\"\"|'(?:\\.|[^'\\\n])*'?|\"(?:\\.|[^\"\\\n])*\"?))"
@@ -56,28 +57,13 @@ def functions(source: str) -> tuple[list[Function], list[Function]]:
                 f.path_text = stripped[23:].strip()
             elif m := _NODE.match(stripped):
                 f.nodes[int(m.group(1))] = m.group(2).strip()
-    called, targets = _calls(source)
-    for f in found:
-        f.target = targets.get(f.name)
+            elif f.target is None and (m := _CALL.search(stripped)) and stripped[:1] != "#":
+                f.target = m.group(1)
+    # Lines, not `ast`: the report shows programs that do not parse, too (and parsing in
+    # one thread while the sandbox's checker parses in another trips CPython 3.11).
+    called = {m.group(1) for line in lines if (m := _TOP_CALL.match(line))}
     wrappers = [f for f in found if f.name in called]
     return [f for f in found if f.name not in called], wrappers
-
-
-def _calls(source: str) -> tuple[set[str], dict[str, str]]:
-    try:
-        module = ast.parse(source)
-    except SyntaxError:
-        return set(), {}
-    called = {s.value.func.id for s in module.body if isinstance(s, ast.Expr)
-              and isinstance(s.value, ast.Call) and isinstance(s.value.func, ast.Name)}
-    targets: dict[str, str] = {}
-    for s in module.body:
-        if isinstance(s, ast.FunctionDef) and s.name in called:
-            inner = [n.func.id for n in ast.walk(s) if isinstance(n, ast.Call)
-                     and isinstance(n.func, ast.Name)]
-            if inner:
-                targets[s.name] = inner[0]
-    return called, targets
 
 
 def highlight_line(line: str, open_string: str | None) -> tuple[str, str | None]:
