@@ -32,8 +32,14 @@ def read_records(out_dir: Path) -> tuple[list[TaskRecord], list[str]]:
     return records, problems
 
 
-def build_bench_report(out_dir: Path) -> Path:
-    """Write out_dir/report.html from out_dir/records.jsonl (and sr.png, drawn if missing)."""
+PaperRows = dict[str, tuple[tuple[float, ...], ...]]
+
+
+def build_bench_report(out_dir: Path, paper: PaperRows | None = None, table: str = "I") -> Path:
+    """Write out_dir/report.html from out_dir/records.jsonl (and sr.png, drawn if missing).
+    `paper` and `table`: the paper's published rows shown beside ours (default: Table I;
+    pass PAPER_TABLE_II and "II" for the ablations)."""
+    paper = PAPER_TABLE_I if paper is None else paper
     out_dir = Path(out_dir)
     records, problems = read_records(out_dir)
     chart = out_dir / "sr.png"
@@ -41,7 +47,11 @@ def build_bench_report(out_dir: Path) -> Path:
         sr_chart(records, chart)
     body = [
         _verdict(records, problems),
-        section("summary", "Summary (the layout of the paper's Table I)", _summary(records)),
+        section(
+            "summary",
+            f"Summary (the layout of the paper's Table {table})",
+            _summary(records, paper, table),
+        ),
         section("chart", "Success rate by tier", _chart(chart, bool(records))),
         section("failures", "Failures", _failures(records, out_dir)),
         section("tasks", "Tasks", _tasks(records, out_dir)),
@@ -62,7 +72,7 @@ def _verdict(records: list[TaskRecord], problems: list[str]) -> str:
     )
 
 
-def _summary(records: list[TaskRecord]) -> str:
+def _summary(records: list[TaskRecord], paper: PaperRows, table: str) -> str:
     if not records:
         return missing("No records.jsonl: no task was run.")
     tiers = "".join(f'<th colspan="{len(METRICS)}">{esc(TIER_TITLES[t])}</th>' for t in TIERS)
@@ -75,7 +85,7 @@ def _summary(records: list[TaskRecord]) -> str:
             for m in METRICS
         )
         rows.append(f'<tr class="ours"><th><b>{esc(method)}</b> (ours)</th>{cells}</tr>')
-    for label, figures in PAPER_TABLE_I.items():
+    for label, figures in paper.items():
         cells = "".join(f"<td>{v:.2f}</td>" for tier in figures for v in tier)
         rows.append(f'<tr class="paper"><th>{esc(label)} (paper\'s figures)</th>{cells}</tr>')
     counts = ", ".join(
@@ -85,7 +95,7 @@ def _summary(records: list[TaskRecord]) -> str:
         f'<table class="table-i"><thead><tr><th rowspan="2">method</th>{tiers}</tr>'
         f"<tr>{metrics}</tr></thead><tbody>{''.join(rows)}</tbody></table>"
         f'<p class="muted">Tasks per tier: {esc(counts)}. Our rows are means over the tasks run; '
-        "the paper's rows are its published figures (IMR-LLM, Table I), for comparison.</p>"
+        f"the paper's rows are its published figures (IMR-LLM, Table {table}), for comparison.</p>"
     )
 
 
