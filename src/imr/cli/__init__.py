@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from imr.cli import (  # noqa: F401 (registers the commands)
     bench,
+    bench_prompt,
     execution,
     inputs,
     program,

@@ -12,7 +12,15 @@ from rich.table import Table
 
 from imr.bench import Tier, load_dataset
 from imr.bench.methods import METHODS
-from imr.bench.report import METRICS, PAPER_TABLE_I, TIERS, markdown_table, sr_chart, summarize
+from imr.bench.report import (
+    METRICS,
+    PAPER_TABLE_I,
+    PAPER_TABLE_II,
+    TIERS,
+    markdown_table,
+    sr_chart,
+    summarize,
+)
 from imr.bench.runner import TaskRecord, run_bench
 from imr.cli.app import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
@@ -23,6 +31,9 @@ bench_app = typer.Typer(
     help="IMR-Bench: run methods, list and show tasks.", invoke_without_command=True
 )
 app.add_typer(bench_app, name="bench")
+
+#: The rows of the paper's Table II, in its order: w/ order, w/ dependency, w/o T, ours.
+ABLATIONS = ("imr-order", "imr-dependency", "imr-no-tree", "imr")
 
 
 def _summary_table(records: list[TaskRecord]) -> Table:
@@ -59,6 +70,9 @@ def bench(
     cache: CacheOpt = None,
     offline: OfflineOpt = False,
     no_cache: NoCacheOpt = False,
+    ablations: Annotated[
+        bool, typer.Option("--ablations", help=f"Run {', '.join(ABLATIONS)}: Table II.")
+    ] = False,
 ) -> None:
     """Run methods over the benchmark (default: symbolic on every task)."""
     if ctx.invoked_subcommand is not None:
@@ -71,7 +85,9 @@ def bench(
         if task
         else dataset.tier(None if tier == "all" else Tier(tier))
     )
-    methods = method or ["symbolic"]
+    extra = [m for m in method or [] if not ablations or m not in ABLATIONS]
+    methods = [*ABLATIONS, *extra] if ablations else method or ["symbolic"]
+    paper = PAPER_TABLE_II if ablations else PAPER_TABLE_I
     config = llm_config(model, base_url, cache, offline, no_cache)
     columns = (
         TextColumn("{task.description}"),
@@ -90,11 +106,14 @@ def bench(
         out.print(f"  {r.method} {r.task}: {r.reason}", markup=False)
     if len(failed) > 20:
         out.print(f"  ... and {len(failed) - 20} more (see records.jsonl)")
+    note = f"Our rows: model {config.model}." if config.configured else ""
+    if len(methods) > 1:  # Table I (or II with --ablations), the paper's figures beside ours
+        out.print("\n" + markdown_table(records, paper, note), markup=False)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "records.jsonl").write_text("".join(r.model_dump_json() + "\n" for r in records))
         (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
-        (out_dir / "table.md").write_text(markdown_table(records, PAPER_TABLE_I))
+        (out_dir / "table.md").write_text(markdown_table(records, paper, note))
         sr_chart(records, out_dir / "sr.png")
         build_bench_report(out_dir)
         files = "records.jsonl, summary.json, table.md, sr.png, report.html"

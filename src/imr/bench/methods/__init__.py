@@ -5,8 +5,15 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from imr.bench.methods.base import BenchMethod, MethodRun
+from imr.bench.methods.imr_dependency import ImrDependency
+from imr.bench.methods.imr_no_tree import IMR_NO_TREE
+from imr.bench.methods.imr_order import ImrOrder
+from imr.bench.methods.lamma_o import LAMMA_O
+from imr.bench.methods.lamma_s import LAMMA_S
+from imr.bench.methods.lip_o import LipO
 from imr.bench.methods.oracle import OracleMethod
 from imr.bench.methods.pipelines import IMR, IMR_CPSAT, SYMBOLIC
+from imr.bench.methods.smart_llm import SmartLLM
 from imr.errors import UnknownNameError
 
 METHODS: dict[str, Callable[[], BenchMethod]] = {
@@ -14,6 +21,13 @@ METHODS: dict[str, Callable[[], BenchMethod]] = {
     "imr-cpsat": lambda: IMR_CPSAT,
     "symbolic": lambda: SYMBOLIC,
     "oracle": OracleMethod,
+    "smart-llm": SmartLLM,
+    "lamma-s": lambda: LAMMA_S,
+    "lamma-o": lambda: LAMMA_O,
+    "lip-o": LipO,
+    "imr-order": ImrOrder,
+    "imr-dependency": ImrDependency,
+    "imr-no-tree": lambda: IMR_NO_TREE,
 }
 
 
