@@ -19,7 +19,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 from typing import Any
 
-from imr.sandbox.static import SAFE_BUILTINS
+from imr.sandbox.static import SAFE_BUILTINS, parse_source
 from imr.scene.models import Scene
 from imr.simulator.world import PROGRAM_FILENAME, ConflictError, SkillError, World
 from imr.skills import bind
@@ -185,7 +185,7 @@ class Engine:
                 )
 
     def run(self) -> dict[str, Any]:
-        tree = ast.parse(self.program, filename=PROGRAM_FILENAME)
+        tree = parse_source(self.program, PROGRAM_FILENAME)
         defs, calls = _split(tree)
         namespace = self._namespace()
         exec(compile(defs, PROGRAM_FILENAME, "exec"), namespace)  # sandboxed: see module doc

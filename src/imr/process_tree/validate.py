@@ -17,7 +17,7 @@ import networkx as nx
 from imr.errors import Problem
 from imr.process_tree.conditions import ConditionError, parse_condition
 from imr.process_tree.model import ProcessTree, TreeNode
-from imr.sandbox.static import check_program
+from imr.sandbox.static import check_program, parse_source
 from imr.skills import SKILLS
 from imr.vocabulary import OperationType
 
@@ -60,7 +60,7 @@ def _snippet(n: TreeNode) -> Iterable[Problem]:
     except ConditionError as exc:
         yield Problem(_node(n), f"condition: {exc}")
     try:
-        body = ast.parse(n.snippet)
+        body = parse_source(n.snippet)
     except SyntaxError as exc:
         yield Problem(_node(n), f"snippet line {exc.lineno}: syntax error: {exc.msg}")
         return
@@ -94,7 +94,7 @@ def paths(tree: ProcessTree, op_type: str) -> Iterator[list[int]]:
 def _names(snippet: str) -> tuple[set[str], set[str]]:
     """(names the snippet reads before assigning them, names it assigns)."""
     try:
-        tree = ast.parse(snippet)
+        tree = parse_source(snippet)
     except SyntaxError:
         return set(), set()
     loads = {

@@ -22,6 +22,7 @@ from imr.programs.model import (
     Segment,
     WrapperFunction,
 )
+from imr.sandbox.static import parse_source
 
 _PATH = re.compile(r"#\s*Start\s*->\s*(.*?)\s*->\s*End\.?\s*$")
 _NODE = re.compile(r"#\s*Node\s+(\d+)\.\s*(.*)$")
@@ -118,7 +119,7 @@ def _call(stmt: ast.Expr, problems: list[Problem]) -> FunctionCall | None:
 def parse_program(source: str, origin: str = "program") -> Program:
     """P from a module; `ProgramFormatError` lists every line that does not fit the shape."""
     try:
-        module = ast.parse(source)
+        module = parse_source(source)
     except SyntaxError as exc:
         raise ProgramFormatError(
             origin, [Problem(f"line {exc.lineno}", f"syntax error: {exc.msg}")]

@@ -10,6 +10,7 @@ dict methods, dunder names, `exec`/`eval`/`open`/`getattr` and friends, classes,
 from __future__ import annotations
 
 import ast
+import threading
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -53,6 +54,14 @@ class Violation:
 
 
 MAX_PROGRAM_CHARS = 200_000
+_PARSE_LOCK = threading.Lock()
+
+
+def parse_source(source: str, filename: str = "<program>") -> ast.Module:
+    """`ast.parse`, one thread at a time: CPython 3.11's parser can fail with "AST
+    constructor recursion depth mismatch" when threads parse at once (the bench does)."""
+    with _PARSE_LOCK:
+        return ast.parse(source, filename=filename)
 
 
 def _defined_functions(tree: ast.Module) -> set[str]:
@@ -122,7 +131,7 @@ def check_program(source: str, skills: Iterable[str]) -> list[Violation]:
     if len(source) > MAX_PROGRAM_CHARS:
         return [Violation(1, f"the program is longer than {MAX_PROGRAM_CHARS} characters")]
     try:
-        tree = ast.parse(source, filename="<program>")
+        tree = parse_source(source)
     except SyntaxError as exc:
         return [Violation(exc.lineno or 0, f"syntax error: {exc.msg}")]
     except (RecursionError, MemoryError, ValueError):
