@@ -510,7 +510,7 @@ def test_offline_replays_a_cached_run_of_every_method_exactly(runs: Runs) -> Non
 
 
 def test_cli_ablations_give_table_two_and_several_methods_table_one(
-    runs: Runs, monkeypatch: pytest.MonkeyPatch
+    runs: Runs, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     """The CLI's wiring, on the records of the cases above (nothing runs again)."""
     import imr.bench.dataset as dataset_module
@@ -533,8 +533,10 @@ def test_cli_ablations_give_table_two_and_several_methods_table_one(
     monkeypatch.setattr(dataset_module, "data_dir", lambda: MINI)
     monkeypatch.setattr(bench_cli, "run_bench", recorded)
     common = ["--task", COMPLEX, "--model", "scripted", "--offline"]
-    two = CliRunner().invoke(app, ["bench", "--ablations", *common])
+    two = CliRunner().invoke(app, ["bench", "--ablations", *common, "--out", str(tmp_path)])
     assert two.exit_code == 0, two.stderr
+    assert "| Ours (w/ dependency) (paper's figures) |" in (tmp_path / "table.md").read_text()
+    assert "Table II" in (tmp_path / "report.html").read_text()
     assert asked[-1] == (["imr-order", "imr-dependency", "imr-no-tree", "imr"], True)
     ours = [line for line in two.stdout.splitlines() if line.startswith("| **")]
     assert ours == [  # the complex tier only: 0 1 1 0 for w/ dependency, Exe 0 for w/o T

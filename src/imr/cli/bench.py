@@ -115,7 +115,7 @@ def bench(
         (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
         (out_dir / "table.md").write_text(markdown_table(records, paper, note))
         sr_chart(records, out_dir / "sr.png")
-        build_bench_report(out_dir)
+        build_bench_report(out_dir, paper, "II" if ablations else "I")
         files = "records.jsonl, summary.json, table.md, sr.png, report.html"
         out.print(f"wrote {files} and each task's run files (runs/) to {out_dir}")
 
