@@ -37,6 +37,7 @@ SCENES = {
     "cell": DATA / "planner" / "cell.json",
     "relay": DATA / "planner" / "relay.json",
     "joining": DATA / "planner" / "joining.json",
+    "door": DATA / "planner" / "door.json",
     "paper": ROOT / "src/imr/examples/polishing/scene.json",
     "capacity_one": DATA / "programs/polish_capacity_one/scene.json",
     "polish_bevel": DATA / "programs/single_robot_polish_bevel/scene.json",
@@ -454,7 +455,100 @@ REFERENCES = [
     ),
 ]
 
-CASES = [*POLISH, *MOVE, *BEVEL, *WELD, *ASSEMBLE, *ORDER, *REFERENCES]
+RACK, JIG_A, JIG_B, TOTE = "Input rack", "> Jig A", "> Jig B", "> Tote"
+DEBURR = "> Deburring cell"
+MORE = [
+    case(
+        "cell",
+        "Move W1 and W2 to polishing table B and polishing table A respectively, polish them "
+        "and put them on the belt.",
+        route("W1", P1, TB, "polish", BELT),
+        route("W2", P1, TA, "polish", BELT),
+    ),
+    case(
+        "cell",
+        "Polish W1 and W2 on polishing table B and A respectively.",
+        route("W1", P1, TB, "polish"),
+        route("W2", P1, TA, "polish"),
+    ),
+    case(
+        "cell",
+        "Polish W1 and W2 on polishing tables B and A, respectively.",
+        route("W1", P1, TB, "polish"),
+        route("W2", P1, TA, "polish"),
+    ),
+    case("cell", "Use the robot to polish W1 and put it on the belt.", W1_POLISH_BELT),
+    case("cell", "The robots should polish W1 and then place it on the belt.", W1_POLISH_BELT),
+    case("cell", "Polish W1. It should then be placed on the belt.", W1_POLISH_BELT),
+    case("cell", "Polish W1 using the polishing tool and put it on the belt.", W1_POLISH_BELT),
+    case(
+        "cell", "Afterwards, W1 should be placed on the conveyor belt.", route("W1", P1, WT, BELT)
+    ),
+    case("cell", "Move the unpolished brackets to the scrap bin.", route("W3", P1, WT, BIN)),
+    case("cell", "Move W1 to the second pallet.", route("W1", P1, "> Pallet 2")),
+    case(
+        "cell",
+        "Move W1 from pallet 1 to the welding table, and then back to pallet 1.",
+        route("W1", P1, WT, "> Pallet 1"),
+    ),
+    case("cell", "Polish W1 with polishing table B.", route("W1", P1, TB, "polish")),
+    case("cell", "Polish and then weld W1.", route("W1", P1, TA, "polish", WT, "weld")),
+    case("cell", "Take W1 off the pallet and onto the welding table.", route("W1", P1, WT)),
+    case(
+        "cell",
+        "Polish every workpiece on both pallets except the brackets and W4, then put them on "
+        "the belt.",
+        route("W1", P1, TA, "polish", BELT),
+        route("W2", P1, TB, "polish", BELT),
+    ),
+    case(
+        "cell",
+        "Move W4 and W5 from pallet 2 to pallet 1.",
+        route("W4", P2, "> Pallet 1"),
+        route("W5", P2, "> Pallet 1"),
+    ),
+    case(
+        "door",
+        "Deburr both door panels in the deburring cell, then mount a hinge on each panel in a "
+        "jig and put the finished doors into the tote.",
+        route("Panel-01", RACK, DEBURR, "polish", JIG_A, TOTE),
+        route("Hinge-01", RACK, JIG_A, "assemble"),
+        route("Panel-02", RACK, DEBURR, "polish", JIG_B, TOTE),
+        route("Hinge-02", RACK, JIG_B, "assemble"),
+    ),
+    case(
+        "door",
+        "Weld the frame at the spot welder and place it in the tote.",
+        route("Frame-01", RACK, "> Spot welder", "weld", TOTE),
+    ),
+    case("door", "Move Panel-01 from the input rack to jig A.", route("Panel-01", RACK, JIG_A)),
+    case(
+        "door",
+        "Screw the hinges onto the panels.",
+        route("Panel-01", RACK, JIG_A),
+        route("Hinge-01", RACK, JIG_A, "assemble"),
+        route("Panel-02", RACK, JIG_B),
+        route("Hinge-02", RACK, JIG_B, "assemble"),
+    ),
+    case("door", "Deburr panel 1.", route("Panel-01", RACK, DEBURR, "polish")),
+    case(
+        "door",
+        "Attach hinge 2 to panel 2 in jig B.",
+        route("Panel-02", RACK, JIG_B),
+        route("Hinge-02", RACK, JIG_B, "assemble"),
+    ),
+    case(
+        "door",
+        "Polish the panels, fit their hinges and drop everything into the tote.",
+        route("Panel-01", RACK, DEBURR, "polish", JIG_A, TOTE),
+        route("Hinge-01", RACK, JIG_A, "assemble", TOTE),
+        route("Panel-02", RACK, DEBURR, "polish", JIG_B, TOTE),
+        route("Hinge-02", RACK, JIG_B, "assemble", TOTE),
+        route("Frame-01", RACK, TOTE),
+    ),
+]
+
+CASES = [*POLISH, *MOVE, *BEVEL, *WELD, *ASSEMBLE, *ORDER, *REFERENCES, *MORE]
 
 
 def _example_ops(folder: Path) -> list[Op]:
@@ -603,7 +697,8 @@ REFUSALS = [
     (
         "cell",
         "Polish W1 on pallet 2.",
-        "'W1' is on 'Pallet 1' at that point, not on 'Pallet 2' (\"Polish W1 on pallet 2\")",
+        "'W1' is on 'Pallet 1' at that point, not on 'Pallet 2', and 'Pallet 2' does not host "
+        'polish ("Polish W1 on pallet 2")',
     ),
     (
         "cell",
@@ -669,6 +764,24 @@ REFUSALS = [
         "Weld F1 onto B1.",
         "the scene does not say that 'F1' goes onto 'B1' (it has no assemble_onto) "
         '("Weld F1 onto B1")',
+    ),
+    (
+        "cell",
+        "Use Polisher A to polish W1.",
+        "the symbolic planner leaves robots to the scheduler and cannot follow 'Polisher A' in "
+        f'"Use Polisher A to polish W1"; {HINT}',
+    ),
+    (
+        "cell",
+        "Move W1, W2 and W4 to the welding table and the beveling station respectively.",
+        "'respectively' in \"Move W1, W2 and W4 to the welding table and the beveling station "
+        'respectively" pairs 3 workpieces with 2 places',
+    ),
+    (
+        "cell",
+        "Polish W1 and W2 on polishing table B and C respectively.",
+        "the scene has no machine 'Polishing table C' (it has Pallet 1, Pallet 2, Polishing "
+        "table A, Polishing table B, Beveling station, Welding table, Conveyor belt, Scrap bin)",
     ),
     (
         "joining",
@@ -1022,3 +1135,47 @@ def test_every_transport_verb_moves_to_the_named_machine(
     place = data.draw(st.sampled_from(CELL_MOVES[machine]))
     text = f"{verb.capitalize()} {wp} {place}."
     assert ops_of(plan("cell", text).plan) == route("W1", P1, f"> {machine}"), text
+
+
+def test_a_generic_robot_is_not_a_choice_of_robot() -> None:
+    result = plan("cell", "Use the robot to polish W1 and put it on the belt.")
+    assert result.notes == (
+        "robots are chosen by the scheduler among those able to do each operation",
+    )
+
+
+# -- never a crash: any words give a checked plan or an InstructionError ------------------------
+
+
+def _split(text: str) -> list[str]:
+    return text.split()
+
+
+FUZZ_WORDS = sorted(
+    {
+        *_split(
+            "polish grind weld tack bevel chamfer assemble screw mount move put place take bring "
+            "drop stack the a all each every both it them these and then , . ; before after once "
+            "first finally to on into onto from off at via with for except of 's by be must should "
+            "polished welding polishing 1 2 two second last other rest back up together - through "
+            "respectively that are currently use robot edges seam"
+        ),
+    }
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(sorted(SCENES)), st.data())
+def test_any_words_give_a_checked_plan_or_an_instruction_error(
+    scene_name: str, data: st.DataObject
+) -> None:
+    the_scene = scene(scene_name)
+    names = [w.id for w in the_scene.workpieces] + [m.id for m in the_scene.machines]
+    names += [w.type for w in the_scene.workpieces] + [r.id for r in the_scene.robots]
+    words = data.draw(st.lists(st.sampled_from(FUZZ_WORDS + names), min_size=1, max_size=14))
+    try:
+        result = SymbolicPlanner().plan(the_scene, " ".join(words))
+    except InstructionError as e:
+        assert str(e)
+        return
+    assert check_plan(the_scene, result.plan, flexible=True) == []

@@ -30,7 +30,8 @@ class SymbolicPlanner:
     def plan(self, scene: Scene, instruction: str) -> PlanResult:
         vocab = SceneWords(scene)
         parsed = parse(instruction, scene, vocab)
-        intents = Resolver(scene, vocab, parsed).intents()
+        resolver = Resolver(scene, vocab, parsed)
+        intents = resolver.intents()
         routes = Router(scene).run(intents)
         if not any(routes.steps.values()):
             done = "; ".join(routes.notes) or "every goal already holds"
@@ -49,7 +50,7 @@ class SymbolicPlanner:
             raise InternalError(
                 "the symbolic planner made an invalid plan: " + "; ".join(map(str, problems))
             )
-        notes = routes.notes
+        notes = [*resolver.notes, *routes.notes]
         return PlanResult(self.name, plan, flexible=True, notes=tuple(dict.fromkeys(notes)))
 
 

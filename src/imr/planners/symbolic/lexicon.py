@@ -206,6 +206,16 @@ def is_plural(word: str) -> bool:
     return singular(word) != word
 
 
+def state_word(word: str) -> tuple[OperationType, bool] | None:
+    """(process, negated) for 'polished' or 'unpolished' / 'non-polished', else None."""
+    if word in STATE_ADJECTIVES:
+        return STATE_ADJECTIVES[word], False
+    for prefix in ("un", "non-", "not-"):
+        if word.startswith(prefix) and word[len(prefix) :] in STATE_ADJECTIVES:
+            return STATE_ADJECTIVES[word[len(prefix) :]], True
+    return None
+
+
 def verb_form(word: str) -> str | None:
     """'base', 'ing', 'third' or 'past' for a form of a lexicon verb, else None."""
     base = VERB_FORMS.get(word)

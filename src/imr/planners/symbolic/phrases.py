@@ -13,112 +13,26 @@ from typing import cast
 
 from imr.planners.symbolic.function_words import (
     ADVERBS,
-    BEFORE_THAT,
     COORDINATORS,
     COPULAS,
     DESCRIPTIVE,
     DETERMINERS,
     EXCEPT_WORDS,
-    MODALS,
     NUMBERS,
     ORDINALS,
-    OTHERS,
-    PARTICLES,
     POSSESSIVES,
-    PREP_PARTICLES,
     PREP_ROLES,
     PRONOUN_WORDS,
     QUANTIFIER_OF,
     QUANTIFIERS,
     RELATIVES,
-    SUBORDINATORS,
-    THEN_WORDS,
 )
-from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, singular, verb_form
-from imr.planners.symbolic.scenewords import SceneWords, trailing_number
-from imr.planners.symbolic.syntax import Cursor, Phrase, Prep, Role
-from imr.planners.symbolic.tokens import Token
-
-_FUNCTION = (
-    DETERMINERS
-    | POSSESSIVES
-    | QUANTIFIERS
-    | frozenset(QUANTIFIER_OF)
-    | PRONOUN_WORDS
-    | frozenset(PREP_ROLES)
-    | COORDINATORS
-    | THEN_WORDS
-    | BEFORE_THAT
-    | frozenset(SUBORDINATORS)
-    | EXCEPT_WORDS
-    | ADVERBS
-    | PARTICLES
-    | PREP_PARTICLES
-    | RELATIVES
-    | frozenset(ORDINALS)
-    | frozenset(NUMBERS)
-    | OTHERS
-    | frozenset({"of", "or", "nor", "'s", "the_rest", "there", "here", "so", "first"})
-)
+from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, singular
+from imr.planners.symbolic.syntax import Phrase, Prep, Role
+from imr.planners.symbolic.wordclass import WordClasses
 
 
-class PhraseParser(Cursor):
-    def __init__(self, text: str, tokens: list[Token], sentence: int, vocab: SceneWords) -> None:
-        super().__init__(text, tokens, sentence)
-        self.vocab = vocab
-
-    # -- word classes --------------------------------------------------------------------
-
-    def is_entity(self, k: int = 0) -> bool:
-        t = self.tok(k)
-        return t is not None and t.entity is not None
-
-    def is_prep(self, k: int = 0) -> bool:
-        return self.word(k) in PREP_ROLES
-
-    def is_verb(self, k: int = 0, forms: tuple[str, ...] = ("base",)) -> bool:
-        """A verb that starts a clause here (not a scene word used as a noun)."""
-        w = self.word(k)
-        if verb_form(w) not in forms:
-            return False
-        if singular(w) not in self.vocab.vocabulary:
-            return True
-        return self.starts_phrase(k + 1) or self.is_prep(k + 1) or self.word(k + 1) in PARTICLES
-
-    def is_content(self, k: int = 0) -> bool:
-        t = self.tok(k)
-        if t is None or t.entity is not None or not t.is_word:
-            return False
-        w = t.word
-        if w in _FUNCTION or w.isdigit() or w in MODALS - {"be"}:
-            return False
-        if w in DESCRIPTIVE and (self.is_prep(k + 1) or self.word(k + 1) in DESCRIPTIVE):
-            return False
-        form = verb_form(w)
-        return form not in ("base", "third") or singular(w) in self.vocab.vocabulary
-
-    def starts_phrase(self, k: int = 0) -> bool:
-        t = self.tok(k)
-        if t is None:
-            return False
-        if t.entity is not None:
-            return True
-        w = t.word
-        if w in ("that", "this") and self.is_prep(k + 1):
-            return False
-        return (
-            w in DETERMINERS
-            or w in POSSESSIVES
-            or w in QUANTIFIERS
-            or w in QUANTIFIER_OF
-            or w in PRONOUN_WORDS
-            or w in NUMBERS
-            or w in OTHERS
-            or w == "the_rest"
-            or w.isdigit()
-            or self.is_content(k)
-        )
-
+class PhraseParser(WordClasses):
     # -- phrases -------------------------------------------------------------------------
 
     def phrase(self) -> Phrase:
@@ -191,7 +105,7 @@ class PhraseParser(Cursor):
         if self.word() in ("other", "remaining", "others"):
             ph.others = True
             self.take()
-        while self.is_content() and not (ph.words and self._letter()):
+        while self.is_content() and not (ph.words and self.letter()):
             ph.words.append(self.take().word)
         t = self.tok()
         if t is not None and t.entity is not None:
@@ -202,7 +116,15 @@ class PhraseParser(Cursor):
                 self.take()
             if self.word().isdigit():  # "Pallet 3" where the scene has only "Pallet"
                 ph.numbers.append(self.take().word)
-            if self.word() in ("to", "through", "-", "until") and self._range(t, self.tok(1)):
+            while (
+                t.entity.kind == "machine"
+                and self.word() in (",", "and")
+                and (self.letter(1) or self.word(1).isdigit())
+                and not self.starts_phrase(2)
+            ):  # "polishing table B and A": the same name with another letter
+                self.take()
+                ph.siblings.append(self.take().word)
+            if self.word() in ("to", "through", "-", "until") and self.is_range(t, self.tok(1)):
                 self.take()
                 ph.until = self.take().entity
         elif ph.words:
@@ -215,25 +137,10 @@ class PhraseParser(Cursor):
             else:
                 raise self.fail()
 
-    @staticmethod
-    def _range(first: Token, last: Token | None) -> bool:
-        """'W1 to W3': two workpiece ids of one series, in increasing order."""
-        if last is None or first.entity is None or last.entity is None:
-            return False
-        if first.entity.kind != "workpiece" or last.entity.kind != "workpiece":
-            return False
-        a, b = trailing_number(first.entity.id), trailing_number(last.entity.id)
-        return a is not None and b is not None and a[0] == b[0] and int(a[1]) < int(b[1])
-
-    def _letter(self, k: int = 0) -> bool:
-        """A capital letter after a noun names one of a series: "table A", "bin B"."""
-        t = self.tok(k)
-        return t is not None and len(t.text) == 1 and t.text.isupper() and t.text.isalpha()
-
     def _numbers(self, ph: Phrase) -> None:
-        while self._letter() and not self.starts_phrase(1):
+        while self.letter() and not self.starts_phrase(1):
             ph.numbers.append(self.take().word)
-            if self.word() in (",", "and") and self._letter(1):
+            if self.word() in (",", "and") and self.letter(1):
                 self.take()
         while self.word().isdigit() or (self.word() in NUMBERS and ph.words):
             w = self.take().word
@@ -253,8 +160,10 @@ class PhraseParser(Cursor):
             while self.is_content():
                 part.words.append(self.take().word)
             ph = part
-        elif self.word() == "of" and (
-            (ph.words and singular(ph.words[-1]) in PART_NOUNS) or ph.count or ph.ordinals
+        elif (
+            self.word() == "of"
+            and self.starts_phrase(1)
+            and ((ph.words and singular(ph.words[-1]) in PART_NOUNS) or ph.count or ph.ordinals)
         ):
             self.take()
             ph.of = self.phrase()
@@ -290,36 +199,13 @@ class PhraseParser(Cursor):
             while self.word() in {",", "then"} | COORDINATORS:
                 self.take()
                 seps += 1
-            if seps and self.starts_phrase() and not self.is_verb() and not self._unknown():
+            if seps and self.starts_phrase() and not self.is_verb() and not self.unknown_word():
                 nxt = self.phrase()
-                if not alike or self._kind(nxt) in (None, self._kind(out[0])):
+                if not alike or self.kind(nxt) in (None, self.kind(out[0])):
                     out.append(nxt)
                     continue
             self.pos = save
             return out
-
-    def _unknown(self) -> bool:
-        """A word neither of the lexicon nor of the scene: after "and", an unknown verb
-        more likely than a noun ("polish the plates and then paint them")."""
-        t = self.tok()
-        return (
-            t is not None
-            and t.entity is None
-            and self.is_content()
-            and singular(t.word) not in self.vocab.vocabulary
-            and bool(self.vocab.unknown([t.word]))
-            and not any(c.isdigit() for c in t.word)  # "W7" is a name, if an unknown one
-        )
-
-    def _kind(self, ph: Phrase) -> str | None:
-        """'workpiece' or 'machine' when a phrase plainly names one, else None."""
-        if ph.entity is not None:
-            return ph.entity.kind
-        if not ph.words:
-            return "workpiece" if ph.pronoun else None
-        wp = self.vocab.workpieces_matching(ph.words) is not None
-        machine = self.vocab.machines_matching(ph.words) is not None
-        return None if wp == machine else ("workpiece" if wp else "machine")
 
     def prep(self, follows: int = 0, descriptive: bool = False) -> Prep:
         t = self.take()

@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from imr.errors import InstructionError
-from imr.planners.symbolic.lexicon import PART_NOUNS, STATE_ADJECTIVES, is_plural, singular
+from imr.planners.symbolic.lexicon import PART_NOUNS, is_plural, singular, state_word
 from imr.planners.symbolic.scenewords import SceneWords
-from imr.planners.symbolic.syntax import Phrase, Prep, not_understood
+from imr.planners.symbolic.syntax import Phrase, Prep, listing, not_understood
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
@@ -43,17 +43,15 @@ class Context:
     #: the next clause's objects, for "before welding them, polish the plates"
     ahead: Callable[[], list[str] | None] | None = None
 
+    #: the bases or mates the clause names, for "mount a hinge on each panel"
+    partners: list[str] = field(default_factory=list)
+
     def later(self) -> list[str]:
         return (self.ahead() if self.ahead else None) or []
 
     def mention(self, ids: list[str]) -> None:
         self.mentioned += [i for i in ids if i not in self.mentioned]
         self.last = list(ids)
-
-
-def listing(ids: list[str], limit: int = 12) -> str:
-    shown = ", ".join(ids[:limit])
-    return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
 
 
 class Referrer:
@@ -81,6 +79,8 @@ class Referrer:
             if ph.entity.kind == "workpiece":
                 raise self._no_workpiece(ph.name)
             raise self._no_machine(ph.name)
+        if ph.entity is not None and ph.siblings:
+            return Ref("machines", [ph.entity.id, *self._siblings(ph)])
         if ph.entity is not None:
             kind = {"workpiece": "workpieces", "machine": "machines", "robot": "robot"}
             return Ref(kind[ph.entity.kind], [ph.entity.id], one=True)  # type: ignore[arg-type]
@@ -114,7 +114,7 @@ class Referrer:
         if self.vocab.is_device(words):
             return Ref("device")
         if self.vocab.is_robot(words):
-            return Ref("robot")
+            return Ref("robot")  # "the robot": any of them
         if ph.numbers and self.vocab.machines_matching(words) is not None:
             raise self._no_machine(ph.name or ph.text)
         raise (
@@ -122,6 +122,17 @@ class Referrer:
             if machines_first
             else self._no_workpiece(ph.name or ph.text)
         )
+
+    def _siblings(self, ph: Phrase) -> list[str]:
+        assert ph.entity is not None
+        stem = ph.entity.id.rsplit(" ", 1)[0].lower()
+        out: list[str] = []
+        for designator in ph.siblings:
+            hits = [m.id for m in self.scene.machines if m.id.lower() == f"{stem} {designator}"]
+            if not hits:
+                raise self._no_machine(f"{ph.entity.id.rsplit(' ', 1)[0]} {designator.upper()}")
+            out += hits
+        return out
 
     def _names_workpiece(self, words: list[str]) -> bool:
         return singular(words[-1]) in {n for w in self.vocab.workpieces for n in w.heads}
@@ -136,6 +147,14 @@ class Referrer:
             found += [h for h in hits or [] if h not in found]
         if not found:
             return None
+        if ph.ordinals:  # "the second pallet"
+            n = ph.count or 1
+            picked = [
+                m for o in ph.ordinals for m in (found[o - 1 : o - 1 + n] if o > 0 else found[-n:])
+            ]
+            if len(picked) != n * len(ph.ordinals):
+                raise self._no_machine(ph.name or ph.text)
+            found = picked
         plural = bool(ph.words) and is_plural(ph.words[-1])
         one = ph.determiner in ("the", "this", "that") and not plural and ph.quantifier is None
         return Ref("machines", found, one=one and len(ph.numbers) <= 1, tier=tier)
@@ -187,6 +206,11 @@ class Referrer:
         if ph.possessive:
             owners = set(ctx.last)
             base = [w for w in base if self._related(w) & owners]
+        elif ctx.partners and ph.determiner in ("a", "an", "the", None) and len(base) > 1:
+            mates = set(ctx.partners)
+            fit = [w for w in base if self._related(w) & mates]
+            if fit and len(fit) == len(mates & {m for w in fit for m in self._related(w)}):
+                return fit  # one part for each base named
         anaphoric = ph.quantifier not in ("all", "every") and ph.determiner not in ("a", "an")
         return self._pick(ph, base, anaphoric, ctx)
 
@@ -196,20 +220,23 @@ class Referrer:
         return out | ({wp.assemble_onto} if wp.assemble_onto else set())
 
     def _by_state(self, words: list[str], base: list[str], ctx: Context, ph: Phrase) -> list[str]:
+        """'the polished plates': those polished in the scene or by an earlier clause;
+        'the unpolished plates': the others."""
         for w in words:
-            op = STATE_ADJECTIVES.get(w)
-            if op is None:
+            found = state_word(w)
+            if found is None:
                 continue
+            op, negated = found
             state = RESULT_STATE[op]
             kept = [
                 i
                 for i in base
-                if state in self.scene.workpieces_by_id[i].states or op in ctx.gained.get(i, ())
+                if negated
+                != (state in self.scene.workpieces_by_id[i].states or op in ctx.gained.get(i, ()))
             ]
             if not kept:
                 raise InstructionError(
-                    f"'{ph.text}' in {self.where}: none of {listing(base)} is "
-                    f"{state.value} at that point"
+                    f"'{ph.text}' in {self.where}: none of {listing(base)} is {w} at that point"
                 )
             base = kept
         return base

@@ -20,6 +20,7 @@ from contextlib import suppress
 from dataclasses import dataclass, field
 
 from imr.errors import InstructionError
+from imr.planners.symbolic.intents import Intent, pairwise
 from imr.planners.symbolic.lexicon import LLM_HINT, words
 from imr.planners.symbolic.refer import Context, Referrer
 from imr.planners.symbolic.scenewords import SceneWords
@@ -32,19 +33,6 @@ _JOINING = frozenset(words("join attach connect fasten affix couple"))
 
 
 @dataclass
-class Intent:
-    op: OperationType
-    workpieces: list[str]
-    where: str  # the sentence, quoted, for messages
-    verb: str
-    machines: list[str] = field(default_factory=list)  # process: any of; move: destination
-    one: bool = False  # the destination was named as one machine
-    via: list[str] = field(default_factory=list)
-    partners: list[str] = field(default_factory=list)  # base or mate; for a move: join them
-    checks: list[tuple[list[str], list[str]]] = field(default_factory=list)  # (wps, on any of)
-
-
-@dataclass
 class _Places:
     hints: dict[OperationType, list[str]] = field(default_factory=dict)
     dest: list[str] = field(default_factory=list)
@@ -54,6 +42,8 @@ class _Places:
     purpose: list[OperationType] = field(default_factory=list)
     #: where the workpieces of the object phrase at an index are (-1: all objects)
     located: list[tuple[int, Prep]] = field(default_factory=list)
+    #: "... on both pallets except the brackets": the exception belongs to the objects
+    excluded: list[Phrase] = field(default_factory=list)
 
 
 class Resolver:
@@ -61,6 +51,7 @@ class Resolver:
         self.scene, self.vocab, self.parsed = scene, vocab, parsed
         self.ctx = Context()
         self.checks: list[tuple[list[str], list[str]]] = []  # from the last object phrases
+        self.notes: list[str] = []
 
     def intents(self) -> list[Intent]:
         per_clause: list[list[Intent]] = []
@@ -111,7 +102,8 @@ class Resolver:
             at = [pp for i, pp in (places.located if places else []) if i == index]
             r = ref.refer(ph, self.ctx, at=at)
             if r.kind == "robot":
-                raise _robot(ph.text, ref.where)
+                self._robot(r.ids, ph.text, ref.where)
+                continue
             if r.kind == "machines":
                 raise InstructionError(
                     f"'{ph.text}' in {ref.where} is a machine; name the workpieces instead "
@@ -129,6 +121,8 @@ class Resolver:
         return out
 
     def _clause(self, clause: Clause, ref: Referrer, where: str) -> list[Intent]:
+        for robot in clause.robots:
+            self._objects([robot], ref)  # refused if it names one robot
         verbs = clause.verbs
         processes = [v.op for v in verbs if v.op is not T]
         for pp in clause.preps:
@@ -137,13 +131,20 @@ class Resolver:
                 processes = [p for p in processes if p is not T]
         # A first reading of the objects, for "screw each cover onto its housing"; it may
         # fail where a place narrows them, and they are read again below.
+        before = list(self.ctx.last)
         with suppress(InstructionError):
             self._objects(clause.objects, ref)
         places = self._places(clause, ref, processes, any(v.op is T for v in verbs))
+        self.ctx.last = before
+        self.ctx.partners = places.partners  # "mount a hinge on each panel"
         self.checks = []
         objects = self._objects(clause.objects, ref, places)
+        self.ctx.partners = []
         if not objects:
             objects = list(self.ctx.topic or self.ctx.last or self.ctx.later())
+        for ex in places.excluded:
+            gone = set(ref.refer(ex, self.ctx).ids)
+            objects = [w for w in objects if w not in gone]
         if not objects:
             raise InstructionError(
                 f"'{verbs[0].text}' in {where} names no workpiece; say which (for example "
@@ -169,6 +170,8 @@ class Resolver:
             intents.append(intent)
         for op in places.purpose:
             intents.append(Intent(op, list(objects), where, op.value, list(places.dest)))
+        if clause.respectively:
+            intents = [one for intent in intents for one in pairwise(intent, where)]
         intents[0].checks = checks
         self.ctx.mention(objects)
         for op in (*ops, *places.purpose):
@@ -188,6 +191,7 @@ class Resolver:
                     out.purpose.append(pp.process)
                 continue
             kinds, ids, one = self._targets(pp, ref)
+            out.excluded += [ex for t in pp.targets for ex in t.excluded]
             if not kinds or kinds <= {"part", "device"}:
                 continue
             if kinds == {"workpieces"}:
@@ -235,13 +239,22 @@ class Resolver:
         for t in pp.targets:
             r = ref.refer(t, self.ctx, machines_first=pp.role != "with")
             if r.kind == "robot":
-                raise _robot(f"{pp.word} {t.text}", ref.where)
+                self._robot(r.ids, f"{pp.word} {t.text}", ref.where)
+                continue
             kinds.add(r.kind)
             ids += [i for i in r.ids if i not in ids]
             one = one and r.one
         if len(kinds) > 1 and not kinds <= {"part", "device"}:
             raise InstructionError(f"cannot place '{_text(pp)}' in {ref.where}; {LLM_HINT}")
         return kinds, ids, one
+
+    def _robot(self, ids: list[str], text: str, where: str) -> None:
+        """A named robot is refused (the solver chooses robots); "the robot" is not."""
+        if ids:
+            raise _robot(text, where)
+        note = "robots are chosen by the scheduler among those able to do each operation"
+        if note not in self.notes:
+            self.notes.append(note)
 
     def _hosts(self, ids: list[str], op: OperationType) -> bool:
         return any(self.scene.machines_by_id[m].hosts(op) for m in ids)

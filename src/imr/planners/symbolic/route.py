@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 from itertools import pairwise
 
 from imr.errors import InstructionError
+from imr.planners.symbolic.intents import Intent
+from imr.planners.symbolic.joins import check_capacity, joined, related
 from imr.planners.symbolic.paths import MachineGraph, able, probe, why_nobody
-from imr.planners.symbolic.refer import listing
-from imr.planners.symbolic.resolve import Intent
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
@@ -62,7 +62,7 @@ class Router:
             self._check(intent)
             targets = intent.workpieces
             if intent.op in (W, A):
-                targets = self._joined(intent)
+                targets = joined(self.scene, intent, self.notes)
             for wp in targets:
                 self._see(wp)
                 if intent.op is T:
@@ -74,7 +74,7 @@ class Router:
                 f"'{intent.verb}' in {intent.where} does not say where '{wp}' goes; name a "
                 "destination (for example 'to the conveyor belt')"
             )
-        self._check_capacity()
+        check_capacity(self.scene, self.loc)
         for op, machines in self.spread.items():
             if len(machines) > 1:
                 parts = [f"{m} ({', '.join(w)})" for m, w in machines.items()]
@@ -92,9 +92,11 @@ class Router:
         for wps, machines in intent.checks:
             for wp in wps:
                 if self.loc.get(wp) not in machines:
-                    names = " or ".join(f"'{m}'" for m in machines)
+                    names = _names(machines)
+                    hosts = any(self.scene.machines_by_id[m].hosts(intent.op) for m in machines)
+                    why = "" if hosts else f", and {names} does not host {intent.op.value}"
                     raise InstructionError(
-                        f"'{wp}' is on '{self.loc.get(wp)}' at that point, not on {names} "
+                        f"'{wp}' is on '{self.loc.get(wp)}' at that point, not on {names}{why} "
                         f"({intent.where})"
                     )
 
@@ -102,8 +104,9 @@ class Router:
 
     def _move(self, wp: str, intent: Intent) -> None:
         if intent.partners:
-            related = [p for p in intent.partners if p != wp]
-            mates = [p for p in related if p in self._related(wp)] or related
+            others = [p for p in intent.partners if p != wp]
+            family = related(self.scene, wp)
+            mates = [p for p in others if p in family] or others
             if not mates:
                 raise InstructionError(f"cannot put '{wp}' onto itself ({intent.where})")
             candidates, one = [self.loc[mates[0]]], True
@@ -141,7 +144,7 @@ class Router:
                 f"the destination in {intent.where} could be {_names([m for m, _ in reach])}; "
                 "name one"
             )
-        near = {self.loc[r] for r in self._related(wp) if r in self.loc}
+        near = {self.loc[r] for r in related(self.scene, wp) if r in self.loc}
         joined = [m for m, _ in reach if m in near]
         if joined:
             return joined[0]
@@ -270,66 +273,6 @@ class Router:
         self._go(wp, target)
         self.bases[base] = (wp, target)
         return target
-
-    def _related(self, wp: str) -> set[str]:
-        """Its base, its parts, and the other parts of its base."""
-        base = self.scene.workpieces_by_id[wp].assemble_onto
-        family = {wp} if base is None else {wp, base}
-        out = {w.id for w in self.scene.workpieces if w.assemble_onto in family}
-        return (out | family) - {wp}
-
-    def _joined(self, intent: Intent) -> list[str]:
-        """The parts to weld or assemble: a base named with its parts is their mate, a
-        base named alone stands for its parts (assembly), a reversed pair is turned."""
-        wps = self.scene.workpieces_by_id
-        chosen = intent.workpieces
-        out: list[str] = []
-        for wp in chosen:
-            base = wps[wp].assemble_onto
-            parts = [w.id for w in self.scene.workpieces if w.assemble_onto == wp]
-            named = [p for p in parts if p in chosen or p in intent.partners]
-            if base is not None:
-                if intent.partners and base not in intent.partners:
-                    raise InstructionError(
-                        f"the scene puts '{wp}' onto '{base}', not onto "
-                        f"{_names(intent.partners)} ({intent.where})"
-                    )
-                out.append(wp)
-            elif named:
-                self.notes.append(
-                    f"{wp} is the base of {', '.join(named)}; no {intent.op.value} of its own"
-                )
-                out += [p for p in named if p not in chosen]
-            elif intent.partners:
-                raise InstructionError(
-                    f"the scene does not say that '{wp}' goes onto {_names(intent.partners)} "
-                    f"(it has no assemble_onto) ({intent.where})"
-                )
-            elif intent.op is A and parts:
-                self.notes.append(f"assembling {wp} means mounting {', '.join(parts)} onto it")
-                out += parts
-            elif intent.op is A:
-                raise InstructionError(
-                    f"'{wp}' has no base to be assembled onto (no assemble_onto in the scene) "
-                    f"({intent.where})"
-                )
-            else:
-                out.append(wp)
-        return list(dict.fromkeys(out))
-
-    def _check_capacity(self) -> None:
-        here: dict[str, list[str]] = {}
-        for wp in (w.id for w in self.scene.workpieces):
-            if wp in self.loc:
-                here.setdefault(self.loc[wp], []).append(wp)
-        for m in self.scene.machines:
-            left = here.get(m.id, [])
-            if m.capacity is not None and len(left) > m.capacity:
-                raise InstructionError(
-                    f"'{m.id}' holds {m.capacity} workpiece{'s' if m.capacity > 1 else ''}, but "
-                    f"the plan would leave {len(left)} there ({listing(left)}); say where they "
-                    "go afterwards"
-                )
 
 
 def _names(ids: list[str]) -> str:

@@ -21,8 +21,8 @@ from imr.planners.symbolic.lexicon import (
     NEUTRAL_ADJECTIVES,
     PART_NOUNS,
     ROBOT_NOUNS,
-    STATE_ADJECTIVES,
     singular,
+    state_word,
 )
 from imr.planners.symbolic.tokens import split_words
 from imr.scene.models import Scene
@@ -104,8 +104,7 @@ class SceneWords:
 
     def workpieces_tiered(self, words: list[str]) -> tuple[int, list[str] | None]:
         """How well (2: by its head noun, 1: by another word, 0: generic) and which."""
-        ws = [singular(w) for w in words if w not in NEUTRAL_ADJECTIVES]
-        ws = [w for w in ws if w not in STATE_ADJECTIVES]
+        ws = [singular(w) for w in words if w not in NEUTRAL_ADJECTIVES and not state_word(w)]
         if not ws:
             return 0, [n.id for n in self.workpieces]
         head, mods = ws[-1], set(ws[:-1])
@@ -171,4 +170,4 @@ class SceneWords:
 
     def unknown(self, words: list[str]) -> list[str]:
         known = self.vocabulary | NEUTRAL_ADJECTIVES | PART_NOUNS | DEVICE_WORDS
-        return [w for w in words if singular(w) not in known and w not in STATE_ADJECTIVES]
+        return [w for w in words if singular(w) not in known and not state_word(w)]

@@ -34,6 +34,7 @@ class Phrase:
     excluded: list[Phrase] = field(default_factory=list)  # "all plates except W2"
     others: bool = False  # "the other plates", "the rest"
     until: Entity | None = None  # "W1 to W3", "W1-W3": the last of a range
+    siblings: list[str] = field(default_factory=list)  # "table B and A": "a" names "table A"
     name: str = ""  # the text without its determiner: "oven" of "the oven"
 
     @property
@@ -71,6 +72,8 @@ class Clause:
     topic: list[Phrase] | None = None
     topic_preps: list[Prep] = field(default_factory=list)
     together: bool = False
+    respectively: bool = False
+    robots: list[Phrase] = field(default_factory=list)  # "use Robot 2 to ...": not followed
 
 
 @dataclass
@@ -85,6 +88,11 @@ class Parsed:
 
 def quoted(text: str, start: int, end: int) -> str:
     return '"' + " ".join(text[start:end].split()) + '"'
+
+
+def listing(ids: list[str], limit: int = 12) -> str:
+    shown = ", ".join(ids[:limit])
+    return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
 
 
 def not_understood(words: list[str], where: str, verb: bool = False) -> InstructionError:

@@ -1,0 +1,212 @@
+"""Clauses: verbs, their objects and adjuncts, subordinate clauses ("before welding
+them", "once polished") and gapped clauses ("... and W2 to the bin"), and the order in
+which they are to happen (see `imr.planners.symbolic.parse` for the grammar)."""
+
+from __future__ import annotations
+
+from imr.planners.symbolic.function_words import (
+    ADVERBS,
+    BEFORE_THAT,
+    COPULAS,
+    MODALS,
+    PARTICLES,
+    PREP_PARTICLES,
+    SUBORDINATORS,
+    THEN_WORDS,
+)
+from imr.planners.symbolic.lexicon import (
+    VERB_FORMS,
+    VERBS,
+    is_past_participle,
+    verb_form,
+)
+from imr.planners.symbolic.phrases import PhraseParser
+from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
+from imr.vocabulary import OperationType
+
+_CONNECTIVES = THEN_WORDS | BEFORE_THAT | ADVERBS | {",", ":", "and", "but", "so", "first"}
+_COMPOUND_WELD = frozenset({"tack", "spot", "seam"})
+
+
+class Order:
+    """Clauses as written, and their order in time."""
+
+    def __init__(self) -> None:
+        self.clauses: list[Clause] = []
+        self.order: list[int] = []
+        self._last = -1
+
+    def add(self, clause: Clause, before_last: bool = False) -> None:
+        self.clauses.append(clause)
+        index = len(self.clauses) - 1
+        if before_last and self.order:
+            self.order.insert(self._last, index)
+        else:
+            self.order.append(index)
+            self._last = len(self.order) - 1
+
+
+class ClauseParser(PhraseParser):
+    _first = False  # the last clause read said "first"
+
+    def _connectives(self) -> bool:
+        before = False
+        self._first = False
+        while self.word() in _CONNECTIVES:
+            w = self.take().word
+            before = before or w in BEFORE_THAT or w == "first"
+        return before
+
+    # -- clauses -------------------------------------------------------------------------
+
+    def clause(
+        self,
+        forms: tuple[str, ...],
+        topic: list[Phrase] | None = None,
+        topic_preps: list[Prep] | None = None,
+        loose: bool = False,
+    ) -> Clause:
+        start = self.tok()
+        assert start is not None
+        verbs: list[Verb] = []
+        while self.is_verb(forms=forms) or (loose and verb_form(self.word()) in forms):
+            t = self.take()
+            base = VERB_FORMS[t.word]
+            if loose:  # "after polishing and beveling them": one form throughout
+                forms = (verb_form(t.word) or "base",)
+            if base in _COMPOUND_WELD and VERB_FORMS.get(self.word()) == "weld":
+                base = "weld"
+                self.take()
+            verbs.append(Verb(base, VERBS[base], t.text))
+            while self.word() in PARTICLES or (
+                self.word() in PREP_PARTICLES and not self.starts_phrase(1)
+            ):
+                self.take()
+            if self.word() in ("and", ",", "or") and (
+                self.is_verb(1, forms) or (loose and verb_form(self.word(1)) in forms)
+            ):
+                if self.take().word == "or":
+                    raise self.fail()
+                continue
+            break
+        if not verbs:
+            raise self.fail(verb=True)
+        objects = self.phrases() if self.starts_phrase() else []
+        clause = Clause(verbs, objects, [], start.start, start.end, self.sentence)
+        clause.topic, clause.topic_preps = topic, list(topic_preps or [])
+        self._adjuncts(clause)
+        return clause
+
+    def _adjuncts(self, clause: Clause) -> None:
+        self._first = False
+        while not self.at_end():
+            w = self.word()
+            if w == "to" and (self.is_verb(1) or self.word(1) == "be"):
+                break
+            if w == "respectively" or (w == "," and self.word(1) == "respectively"):
+                clause.respectively = True  # "move W1 and W2 to A and B respectively"
+                self.take()
+                if w == ",":
+                    self.take()
+            elif w in PREP_PARTICLES and not self.starts_phrase(1):
+                self.take()
+            elif self.is_prep():
+                clause.preps.append(self.prep(follows=len(clause.objects)))
+            elif w in PARTICLES:
+                clause.together = clause.together or w == "together"
+                self.take()
+            elif w in ADVERBS or (w in ("all", "both", "each") and not self.starts_phrase(1)):
+                self.take()
+            elif w == "first" and self.word(1) in ("", ",", "and", "then", "before"):
+                self._first = True
+                self.take()
+            else:
+                break
+        clause.end = self.tokens[self.pos - 1].end
+
+    def _prefixed(
+        self, out: Order, forms: tuple[str, ...], topic: list[Phrase] | None, tp: list[Prep]
+    ) -> None:
+        """'Before welding them, polish the plates': the subordinate clause comes first."""
+        relation = SUBORDINATORS[self.take().word]
+        sub = self._subordinate(None)
+        if sub is None:
+            raise self.fail()
+        if self.word() == ",":
+            self.take()
+        if not self.is_verb(forms=forms):
+            raise self.fail(verb=True)
+        out.add(sub)
+        main = self.clause(forms, topic, tp)
+        out.add(main, before_last=relation == "before")
+        self._trailing_subordinates(out, main)
+
+    def _trailing_subordinates(self, out: Order, main: Clause) -> None:
+        while self.word() in SUBORDINATORS:
+            relation = SUBORDINATORS[self.take().word]
+            sub = self._subordinate(main)
+            if sub is None:
+                raise self.fail()
+            out.add(sub, before_last=relation == "after")
+
+    def _subordinate(self, main: Clause | None) -> Clause | None:
+        while self.word() in ("being", "having", "you", "we", "been"):
+            self.take()
+        if verb_form(self.word()) in ("ing", "base"):
+            return self.clause(("ing", "base"), main.topic if main else None, loose=True)
+        if is_past_participle(self.word()) and VERBS[VERB_FORMS[self.word()]] is not (
+            OperationType.TRANSPORT
+        ):  # "once polished"
+            return self.clause(("past", "base"), loose=True)
+        start = self.tok()
+        if start is None:
+            return None
+        objects = self.phrases() if self.starts_phrase() else []
+        while self.word() in COPULAS or self.word() in MODALS:
+            self.take()
+        if is_past_participle(self.word()) and VERBS[VERB_FORMS[self.word()]] is not (
+            OperationType.TRANSPORT
+        ):
+            sub = self.clause(("past", "base"), loose=True)
+            sub.objects, sub.start = objects, start.start
+            return sub
+        if objects and main is not None:  # "polish W1 before W2": the same again for W2
+            gapped = Clause(main.verbs, objects, [], start.start, start.end, self.sentence)
+            gapped.preps = [_shifted(p) for p in main.preps]
+            self._adjuncts(gapped)
+            return gapped
+        return None
+
+    def _gap(self, out: Order, main: Clause) -> bool:
+        """'Move W1 to table 1 and W2 to table 2': the verbs again, for other objects."""
+        save = self.pos
+        before = self._connectives()
+        more = self.starts_phrase() and not self.is_verb() and not self.unknown_word()
+        more = more and bool(main.preps or main.objects)
+        if self.word() in PARTICLES and self.is_prep(1):  # "..., then back to the belt"
+            self.take()
+        again = self.is_prep() and main.preps and self.word() not in ("for", "by", "with")
+        again = again and not (self.word() == "to" and (self.is_verb(1) or self.word(1) == "be"))
+        if more or again:  # "... and W2 to the bin", "... to the buffer, then to the belt"
+            start = self.tok()
+            assert start is not None
+            objects = self.phrases() if more else []
+            gapped = Clause(main.verbs, objects, [], start.start, start.end, self.sentence)
+            gapped.topic, gapped.topic_preps = main.topic, main.topic_preps
+            at = self.pos
+            self._adjuncts(gapped)
+            if self.pos == at and not objects:
+                self.pos = save
+                return False
+            if not gapped.preps and main.preps:
+                gapped.preps = [_shifted(p) for p in main.preps]
+            out.add(gapped, before_last=before)
+            return True
+        self.pos = save
+        return False
+
+
+def _shifted(prep: Prep) -> Prep:
+    """A copy of `prep` placed after the objects of a gapped clause."""
+    return Prep(prep.role, prep.word, prep.start, prep.end, prep.targets, prep.process, 99,
+                prep.descriptive)  # fmt: skip

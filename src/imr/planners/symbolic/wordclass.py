@@ -1,0 +1,160 @@
+"""Word classes in context: is the token here a verb that starts a clause, a content
+word of a noun phrase, the start of a phrase? They depend on the scene's vocabulary
+("polishing" is a content word in "the polishing table", "press" a verb in "press the
+bearing")."""
+
+from __future__ import annotations
+
+from imr.planners.symbolic.function_words import (
+    ADVERBS,
+    BEFORE_THAT,
+    COORDINATORS,
+    DESCRIPTIVE,
+    DETERMINERS,
+    EXCEPT_WORDS,
+    MODALS,
+    NUMBERS,
+    ORDINALS,
+    OTHERS,
+    PARTICLES,
+    POSSESSIVES,
+    PREP_PARTICLES,
+    PREP_ROLES,
+    PRONOUN_WORDS,
+    QUANTIFIER_OF,
+    QUANTIFIERS,
+    RELATIVES,
+    SUBORDINATORS,
+    THEN_WORDS,
+)
+from imr.planners.symbolic.lexicon import singular, verb_form
+from imr.planners.symbolic.scenewords import SceneWords, trailing_number
+from imr.planners.symbolic.syntax import Cursor, Phrase
+from imr.planners.symbolic.tokens import Token
+
+_FUNCTION = (
+    DETERMINERS
+    | POSSESSIVES
+    | QUANTIFIERS
+    | frozenset(QUANTIFIER_OF)
+    | PRONOUN_WORDS
+    | frozenset(PREP_ROLES)
+    | COORDINATORS
+    | THEN_WORDS
+    | BEFORE_THAT
+    | frozenset(SUBORDINATORS)
+    | EXCEPT_WORDS
+    | ADVERBS
+    | PARTICLES
+    | PREP_PARTICLES
+    | RELATIVES
+    | frozenset(ORDINALS)
+    | frozenset(NUMBERS)
+    | OTHERS
+    | frozenset(
+        {"of", "or", "nor", "'s", "the_rest", "there", "here", "so", "first", "respectively"}
+    )
+)
+
+
+class WordClasses(Cursor):
+    def __init__(self, text: str, tokens: list[Token], sentence: int, vocab: SceneWords) -> None:
+        super().__init__(text, tokens, sentence)
+        self.vocab = vocab
+
+    # -- word classes --------------------------------------------------------------------
+
+    def is_entity(self, k: int = 0) -> bool:
+        t = self.tok(k)
+        return t is not None and t.entity is not None
+
+    def is_prep(self, k: int = 0) -> bool:
+        return self.word(k) in PREP_ROLES
+
+    def is_verb(self, k: int = 0, forms: tuple[str, ...] = ("base",)) -> bool:
+        """A verb that starts a clause here (not a scene word used as a noun)."""
+        t = self.tok(k)
+        if t is not None and t.entity is not None:  # a machine called "Press": "Press W1 ..."
+            return (
+                "_" not in t.word
+                and verb_form(t.word) in forms
+                and (self.starts_phrase(k + 1) or self.is_prep(k + 1))
+            )
+        w = self.word(k)
+        if verb_form(w) not in forms:
+            return False
+        if singular(w) not in self.vocab.vocabulary:
+            return True
+        return self.starts_phrase(k + 1) or self.is_prep(k + 1) or self.word(k + 1) in PARTICLES
+
+    def is_content(self, k: int = 0) -> bool:
+        t = self.tok(k)
+        if t is None or t.entity is not None or not t.is_word:
+            return False
+        w = t.word
+        if w in _FUNCTION or w.isdigit() or w in MODALS:
+            return False
+        if w in DESCRIPTIVE and (self.is_prep(k + 1) or self.word(k + 1) in DESCRIPTIVE):
+            return False
+        form = verb_form(w)
+        return form not in ("base", "third") or singular(w) in self.vocab.vocabulary
+
+    def starts_phrase(self, k: int = 0) -> bool:
+        t = self.tok(k)
+        if t is None:
+            return False
+        if t.entity is not None:
+            return True
+        w = t.word
+        if w in ("that", "this") and self.is_prep(k + 1):
+            return False
+        return (
+            w in DETERMINERS
+            or w in POSSESSIVES
+            or w in QUANTIFIERS
+            or w in QUANTIFIER_OF
+            or w in PRONOUN_WORDS
+            or w in NUMBERS
+            or w in OTHERS
+            or w == "the_rest"
+            or w.isdigit()
+            or self.is_content(k)
+        )
+
+    @staticmethod
+    def is_range(first: Token, last: Token | None) -> bool:
+        """'W1 to W3': two workpiece ids of one series, in increasing order."""
+        if last is None or first.entity is None or last.entity is None:
+            return False
+        if first.entity.kind != "workpiece" or last.entity.kind != "workpiece":
+            return False
+        a, b = trailing_number(first.entity.id), trailing_number(last.entity.id)
+        return a is not None and b is not None and a[0] == b[0] and int(a[1]) < int(b[1])
+
+    def letter(self, k: int = 0) -> bool:
+        """A capital letter after a noun names one of a series: "table A", "bin B"."""
+        t = self.tok(k)
+        return t is not None and len(t.text) == 1 and t.text.isupper() and t.text.isalpha()
+
+    def unknown_word(self) -> bool:
+        """A word neither of the lexicon nor of the scene: after "and", an unknown verb
+        more likely than a noun ("polish the plates and then paint them")."""
+        t = self.tok()
+        return (
+            t is not None
+            and t.entity is None
+            and self.is_content()
+            and singular(t.word) not in self.vocab.vocabulary
+            and bool(self.vocab.unknown([t.word]))
+            and not any(c.isdigit() for c in t.word)  # "W7" is a name, if an unknown one
+        )
+
+    def kind(self, ph: Phrase) -> str | None:
+        """'workpiece' or 'machine' when a phrase plainly names one, else None."""
+        if ph.entity is not None:
+            return ph.entity.kind
+        if not ph.words:
+            return "workpiece" if ph.pronoun else None
+        wp = self.vocab.workpieces_matching(ph.words) is not None
+        machine = self.vocab.machines_matching(ph.words) is not None
+        return None if wp == machine else ("workpiece" if wp else "machine")
