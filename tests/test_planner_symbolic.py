@@ -43,6 +43,9 @@ SCENES = {
     "polish_bevel": DATA / "programs/single_robot_polish_bevel/scene.json",
     "weld_mate": DATA / "programs/weld_with_mate/scene.json",
     "two_tools": DATA / "programs/assembly_two_tools/scene.json",
+    "gearbox": ROOT / "src/imr/program_examples/gearbox_cover_screwing/scene.json",
+    "valves": ROOT / "src/imr/program_examples/valve_body_polishing/scene.json",
+    "castings": ROOT / "src/imr/program_examples/casting_polishing_line/scene.json",
 }
 EXAMPLES = sorted(p for p in (ROOT / "src/imr/program_examples").iterdir() if p.is_dir())
 EXAMPLES.append(ROOT / "src/imr/examples/polishing")
@@ -548,7 +551,70 @@ MORE = [
     ),
 ]
 
-CASES = [*POLISH, *MOVE, *BEVEL, *WELD, *ASSEMBLE, *ORDER, *REFERENCES, *MORE]
+GEAR1 = route("Housing 1", "Housing pallet", "> Assembly fixture 1") + route(
+    "Cover 1", "Cover conveyor", "> Assembly fixture 1", "assemble"
+)
+GEAR2 = route("Housing 2", "Housing pallet", "> Assembly fixture 2") + route(
+    "Cover 2", "Cover conveyor", "> Assembly fixture 2", "assemble"
+)
+VALVES = [
+    op
+    for v in ("V1", "V2")
+    for op in route(v, "Roller conveyor", "> Polishing table", "polish", "> Finished goods pallet")
+]
+CASTINGS = [
+    op
+    for c in ("Casting 1", "Casting 2", "Casting 3")
+    for op in route(c, "Infeed conveyor", "> Polishing cell", "polish", "> Finished parts bin")
+]
+AGAIN = [
+    case("gearbox", "Assemble both gearboxes.", GEAR1, GEAR2),
+    case("gearbox", "Screw cover 1 onto housing 1 and cover 2 onto housing 2.", GEAR1, GEAR2),
+    case(
+        "gearbox",
+        "Bring the housings to the assembly fixtures, then screw the covers onto them.",
+        GEAR1,
+        GEAR2,
+    ),
+    case(
+        "gearbox",
+        "Place Housing 1 in assembly fixture 1 and Housing 2 in assembly fixture 2, then screw "
+        "their covers on.",
+        GEAR1,  # each base and its part together in O
+        GEAR2,
+    ),
+    case(
+        "valves",
+        "Take V1 from the roller conveyor, polish it on the polishing table and stack it on the "
+        "finished goods pallet; do the same for V2.",
+        VALVES,
+    ),
+    case("valves", "Polish V1 and put it on the pallet. Repeat this for V2.", VALVES),
+    case("valves", "Polish V1 and put it on the pallet, then the same for V2.", VALVES),
+    case(
+        "valves",
+        "Polish both valve bodies, one after the other, and place them on the finished goods "
+        "pallet.",
+        VALVES,
+    ),
+    case(
+        "castings",
+        "Move the pump castings from the infeed conveyor to the polishing cell one at a time, "
+        "polish them there and unload them into the bin.",
+        CASTINGS,
+    ),
+    case("castings", "Polish the castings and throw them into the bin.", CASTINGS),
+    case(
+        "castings",
+        "Polish casting 2 first, then castings 1 and 3, and put all of them into the finished "
+        "parts bin.",
+        CASTINGS[3:6],
+        CASTINGS[:3],
+        CASTINGS[6:],
+    ),
+]
+
+CASES = [*POLISH, *MOVE, *BEVEL, *WELD, *ASSEMBLE, *ORDER, *REFERENCES, *MORE, *AGAIN]
 
 
 def _example_ops(folder: Path) -> list[Op]:
@@ -782,6 +848,16 @@ REFUSALS = [
         "Polish W1 and W2 on polishing table B and C respectively.",
         "the scene has no machine 'Polishing table C' (it has Pallet 1, Pallet 2, Polishing "
         "table A, Polishing table B, Beveling station, Welding table, Conveyor belt, Scrap bin)",
+    ),
+    (
+        "paper",
+        "Polish W1 there.",
+        "'there' in \"Polish W1 there\" names no machine before it",
+    ),
+    (
+        "paper",
+        "Do the same for W2.",
+        '"Do the same for W2" repeats nothing said before it',
     ),
     (
         "joining",

@@ -11,6 +11,7 @@ from imr.planners.symbolic.function_words import (
     MODALS,
     PARTICLES,
     PREP_PARTICLES,
+    REPEATS,
     SUBORDINATORS,
     THEN_WORDS,
 )
@@ -59,6 +60,24 @@ class ClauseParser(PhraseParser):
 
     # -- clauses -------------------------------------------------------------------------
 
+    def repeat(self) -> Clause | None:
+        """'do the same for V2', 'repeat this for W3', 'likewise for the brackets'."""
+        w = self.word()
+        if w not in REPEATS or (
+            w in ("repeat", "same", "likewise", "the_same")
+            and not (self.word(1) in ("for", "with") or w == "repeat")
+        ):
+            return None
+        start = self.take()
+        if self.word() in ("for", "with", "to"):
+            self.take()
+        if not self.starts_phrase():
+            raise self.fail()
+        objects = self.phrases()
+        clause = Clause([], objects, [], start.start, start.end, self.sentence, repeat=True)
+        clause.end = self.tokens[self.pos - 1].end
+        return clause
+
     def clause(
         self,
         forms: tuple[str, ...],
@@ -103,7 +122,11 @@ class ClauseParser(PhraseParser):
             w = self.word()
             if w == "to" and (self.is_verb(1) or self.word(1) == "be"):
                 break
-            if w == "respectively" or (w == "," and self.word(1) == "respectively"):
+            if w in ("there", "here"):  # "polish them there": the machine named last
+                t = self.take()
+                there = Prep("loc", w, t.start, t.end, follows=len(clause.objects), there=True)
+                clause.preps.append(there)
+            elif w == "respectively" or (w == "," and self.word(1) == "respectively"):
                 clause.respectively = True  # "move W1 and W2 to A and B respectively"
                 self.take()
                 if w == ",":
@@ -193,6 +216,7 @@ class ClauseParser(PhraseParser):
             objects = self.phrases() if more else []
             gapped = Clause(main.verbs, objects, [], start.start, start.end, self.sentence)
             gapped.topic, gapped.topic_preps = main.topic, main.topic_preps
+            gapped.gapped = True
             at = self.pos
             self._adjuncts(gapped)
             if self.pos == at and not objects:

@@ -71,6 +71,12 @@ MULTIWORD: tuple[tuple[str, ...], ...] = tuple(
         "as well as",
         "one by one",
         "one at a time",
+        "one after the other",
+        "one after another",
+        "do the same",
+        "repeat this",
+        "repeat that",
+        "the same",
         "in turn",
         "in parallel",
         "at the same time",
@@ -104,6 +110,8 @@ THEN_WORDS = frozenset(
         "when_finished"
     )
 )
+#: "... then do the same for V2": the clauses before, again, for other workpieces.
+REPEATS = frozenset(words("do_the_same repeat_this repeat_that repeat likewise the_same same"))
 #: Words that put their clause *before* the clause just read.
 BEFORE_THAT = frozenset(words("before_that before_this before_doing_so"))
 SUBORDINATORS: dict[str, str] = {
@@ -119,7 +127,8 @@ COORDINATORS = frozenset(words("and plus as_well_as"))
 #: Politeness and manner: they change nothing in the plan.
 ADVERBS = frozenset(
     words(
-        "please kindly carefully gently thoroughly properly precisely neatly safely quickly "
+        "please kindly one_after_the_other one_after_another carefully gently thoroughly "
+        "properly precisely neatly safely quickly "
         "smoothly immediately now also just simply one_by_one one_at_a_time in_turn in_parallel "
         "simultaneously at_the_same_time individually separately as_well too completely fully "
         "i_want_you_to i_would_like_you_to i_d_like_you_to could_you can_you would_you "

@@ -18,6 +18,26 @@ def related(scene: Scene, wp: str) -> set[str]:
     return (out | family) - {wp}
 
 
+def base_and_parts(scene: Scene, wp: str) -> set[str]:
+    """What `wp` is joined with: its base and its parts."""
+    out = {w.id for w in scene.workpieces if w.assemble_onto == wp}
+    base = scene.workpieces_by_id[wp].assemble_onto
+    return out | ({base} if base else set())
+
+
+def assemblies(scene: Scene, ids: list[str]) -> set[str]:
+    """The assemblies `ids` form, each named by its bottom base ("both gearboxes")."""
+    wps = scene.workpieces_by_id
+    roots: set[str] = set()
+    for wid in ids:
+        seen = {wid}
+        while (up := wps[wid].assemble_onto) is not None and up not in seen:
+            wid = up
+            seen.add(up)
+        roots.add(wid)
+    return roots
+
+
 def joined(scene: Scene, intent: Intent, notes: list[str]) -> list[str]:
     """The parts to weld or assemble: a base named with its parts is their mate, a base
     named alone stands for its parts (assembly), a reversed pair is turned."""

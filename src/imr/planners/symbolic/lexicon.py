@@ -43,7 +43,7 @@ VERBS: dict[str, OperationType] = {
         words(
             "move place put transport carry bring deliver take transfer load unload offload stack "
             "drop lay send set position convey shift relocate return remove fetch lift store "
-            "deposit dump feed pick hand pass leave ship dispatch collect grab stow"
+            "deposit dump feed pick hand pass leave ship dispatch collect grab stow throw toss"
         ),
         T,
     ),
@@ -71,6 +71,7 @@ _IRREGULAR: dict[str, tuple[str, ...]] = {
     "plug": ("plugged", "plugs", "plugging"),
     "lap": ("lapped", "laps", "lapping"),
     "grab": ("grabbed", "grabs", "grabbing"),
+    "throw": ("threw", "thrown", "throws", "throwing"),
 }
 
 #: Words with another spelling, mapped to the one the lexicon uses.

@@ -69,6 +69,11 @@ class _SentenceParser(ClauseParser):
                 self._prefixed(out, forms, topic, topic_preps)
                 before, fresh = False, False
                 continue
+            again = self.repeat()
+            if again is not None:
+                out.add(again, before_last=before)
+                before, fresh = False, False
+                continue
             clause_forms = forms
             if self.word() == "to" and (self.is_verb(1) or self.word(1) == "be"):
                 self.take()

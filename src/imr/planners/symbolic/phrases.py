@@ -190,8 +190,9 @@ class PhraseParser(WordClasses):
                 return ph
 
     def phrases(self, alike: bool = False) -> list[Phrase]:
-        """Coordinated phrases; with `alike`, only phrases that name the same kind of thing
-        (so that "to the belt and W2 to the bin" leaves "W2" to a new clause)."""
+        """Coordinated phrases; with `alike` (after a preposition), only phrases that name the
+        same kind of thing and have no place of their own (so that "to the belt and W2 to
+        the bin" leaves "W2" to a new clause)."""
         out = [self.phrase()]
         while True:
             save = self.pos
@@ -201,8 +202,9 @@ class PhraseParser(WordClasses):
                 seps += 1
             if seps and self.starts_phrase() and not self.is_verb() and not self.unknown_word():
                 nxt = self.phrase()
-                if not alike or self.kind(nxt) in (None, self.kind(out[0])):
-                    out.append(nxt)
+                gapping = alike and self.is_prep() and self.word() not in ("of", "for", "by")
+                if not gapping and (not alike or self.kind(nxt) in (None, self.kind(out[0]))):
+                    out.append(nxt)  # not "onto housing 1 and cover 2 onto housing 2"
                     continue
             self.pos = save
             return out

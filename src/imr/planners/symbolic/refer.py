@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from imr.errors import InstructionError
+from imr.planners.symbolic.joins import assemblies, base_and_parts
 from imr.planners.symbolic.lexicon import PART_NOUNS, is_plural, singular, state_word
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Phrase, Prep, listing, not_understood
@@ -43,6 +44,10 @@ class Context:
     #: the next clause's objects, for "before welding them, polish the plates"
     ahead: Callable[[], list[str] | None] | None = None
 
+    #: the machines named last, for "there"
+    place: list[str] = field(default_factory=list)
+    #: the clause's own objects while its places are read, for "onto its housing"
+    owners: list[str] | None = None
     #: the bases or mates the clause names, for "mount a hinge on each panel"
     partners: list[str] = field(default_factory=list)
 
@@ -204,20 +209,17 @@ class Referrer:
             gone = set(self.refer(ex, ctx).ids)
             base = [w for w in base if w not in gone]
         if ph.possessive:
-            owners = set(ctx.last)
-            base = [w for w in base if self._related(w) & owners]
+            owners = set(ctx.last if ctx.owners is None else ctx.owners)
+            base = [w for w in base if base_and_parts(self.scene, w) & owners]
         elif ctx.partners and ph.determiner in ("a", "an", "the", None) and len(base) > 1:
             mates = set(ctx.partners)
-            fit = [w for w in base if self._related(w) & mates]
-            if fit and len(fit) == len(mates & {m for w in fit for m in self._related(w)}):
+            fit = [w for w in base if base_and_parts(self.scene, w) & mates]
+            if fit and len(fit) == len(
+                mates & {m for w in fit for m in base_and_parts(self.scene, w)}
+            ):
                 return fit  # one part for each base named
         anaphoric = ph.quantifier not in ("all", "every") and ph.determiner not in ("a", "an")
         return self._pick(ph, base, anaphoric, ctx)
-
-    def _related(self, wid: str) -> set[str]:
-        wp = self.scene.workpieces_by_id[wid]
-        out = {w.id for w in self.scene.workpieces if w.assemble_onto == wid}
-        return out | ({wp.assemble_onto} if wp.assemble_onto else set())
 
     def _by_state(self, words: list[str], base: list[str], ctx: Context, ph: Phrase) -> list[str]:
         """'the polished plates': those polished in the scene or by an earlier clause;
@@ -262,6 +264,12 @@ class Referrer:
                 picked += [w for w in chunk if w not in picked]
             return picked
         wanted = 2 if ph.quantifier == "both" else ph.count
+        if (
+            wanted is not None
+            and len(base) != wanted
+            and len(assemblies(self.scene, base)) == wanted
+        ):
+            return base  # "both gearboxes": two housings with their covers
         if wanted is not None and len(base) != wanted:
             raise InstructionError(
                 f"'{ph.text}' in {self.where} means {wanted} workpieces, but {len(base)} "

@@ -17,14 +17,14 @@ the base plate"); for a move, the workpiece to join ("put the cover on the housi
 from __future__ import annotations
 
 from contextlib import suppress
-from dataclasses import dataclass, field
 
 from imr.errors import InstructionError
 from imr.planners.symbolic.intents import Intent, pairwise
-from imr.planners.symbolic.lexicon import LLM_HINT, words
+from imr.planners.symbolic.lexicon import words
+from imr.planners.symbolic.places import PlaceReader, Places
 from imr.planners.symbolic.refer import Context, Referrer
 from imr.planners.symbolic.scenewords import SceneWords
-from imr.planners.symbolic.syntax import Clause, Parsed, Phrase, Prep, Verb, quoted
+from imr.planners.symbolic.syntax import Clause, Parsed, Phrase, Verb, quoted
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
 
@@ -32,21 +32,7 @@ T = OperationType.TRANSPORT
 _JOINING = frozenset(words("join attach connect fasten affix couple"))
 
 
-@dataclass
-class _Places:
-    hints: dict[OperationType, list[str]] = field(default_factory=dict)
-    dest: list[str] = field(default_factory=list)
-    one: bool = False
-    via: list[str] = field(default_factory=list)
-    partners: list[str] = field(default_factory=list)
-    purpose: list[OperationType] = field(default_factory=list)
-    #: where the workpieces of the object phrase at an index are (-1: all objects)
-    located: list[tuple[int, Prep]] = field(default_factory=list)
-    #: "... on both pallets except the brackets": the exception belongs to the objects
-    excluded: list[Phrase] = field(default_factory=list)
-
-
-class Resolver:
+class Resolver(PlaceReader):
     def __init__(self, scene: Scene, vocab: SceneWords, parsed: Parsed) -> None:
         self.scene, self.vocab, self.parsed = scene, vocab, parsed
         self.ctx = Context()
@@ -63,8 +49,41 @@ class Resolver:
                 sentence = clause.sentence
                 self.ctx.topic = self._topic(clause, ref)
             self.ctx.ahead = lambda index=index, ref=ref: self._ahead(index, ref)
-            per_clause.append(self._clause(clause, ref, where))
+            if clause.repeat:
+                per_clause.append(self._repeat(index, per_clause, ref))
+            else:
+                per_clause.append(self._clause(clause, ref, where))
         return [intent for i in self.parsed.order for intent in per_clause[i]]
+
+    def _repeat(self, index: int, done: list[list[Intent]], ref: Referrer) -> list[Intent]:
+        """'... then do the same for V2': the clauses of this sentence so far (or of the
+        sentence before), in their order, for other workpieces."""
+        clauses = self.parsed.clauses
+        here = clauses[index].sentence
+        earlier = [i for i in range(index) if clauses[i].sentence == here and not clauses[i].repeat]
+        if not earlier:
+            earlier = [i for i in range(index) if clauses[i].sentence == here - 1]
+        if not earlier:
+            raise InstructionError(f"{ref.where} repeats nothing said before it")
+        objects = self._objects(clauses[index].objects, ref)
+        copies: list[Intent] = []
+        for i in (i for i in self.parsed.order if i in earlier):
+            for old in done[i]:
+                partners = [] if old.op is not T else old.partners
+                copies.append(
+                    Intent(
+                        old.op,
+                        list(objects),
+                        old.where,
+                        old.verb,
+                        list(old.machines),
+                        old.one,
+                        list(old.via),
+                        partners,
+                    )
+                )
+        self.ctx.mention(objects)
+        return copies
 
     def _topic(self, clause: Clause, ref: Referrer) -> list[str] | None:
         if clause.topic is None:
@@ -94,7 +113,7 @@ class Resolver:
         return None
 
     def _objects(
-        self, phrases: list[Phrase], ref: Referrer, places: _Places | None = None
+        self, phrases: list[Phrase], ref: Referrer, places: Places | None = None
     ) -> list[str]:
         out: list[str] = []
         checks: list[tuple[list[str], list[str]]] = []
@@ -133,9 +152,10 @@ class Resolver:
         # fail where a place narrows them, and they are read again below.
         before = list(self.ctx.last)
         with suppress(InstructionError):
-            self._objects(clause.objects, ref)
-        places = self._places(clause, ref, processes, any(v.op is T for v in verbs))
-        self.ctx.last = before
+            self.ctx.owners = self._objects(clause.objects, ref) or None
+        self.ctx.last = before  # "screw the covers onto them": them are not the covers
+        places = self.places(clause, ref, processes, any(v.op is T for v in verbs))
+        self.ctx.owners = None
         self.ctx.partners = places.partners  # "mount a hinge on each panel"
         self.checks = []
         objects = self._objects(clause.objects, ref, places)
@@ -174,93 +194,13 @@ class Resolver:
             intents = [one for intent in intents for one in pairwise(intent, where)]
         intents[0].checks = checks
         self.ctx.mention(objects)
+        if clause.gapped:  # "W1 to A and W2 to B, then polish them": them are both
+            self.ctx.last = [*dict.fromkeys([*before, *objects])]
         for op in (*ops, *places.purpose):
             if op is not T:
                 for w in objects:
                     self.ctx.gained.setdefault(w, set()).add(op)
         return intents
-
-    def _places(
-        self, clause: Clause, ref: Referrer, processes: list[OperationType], moves: bool
-    ) -> _Places:
-        out = _Places()
-        unplaced: list[tuple[Prep, list[str], bool]] = []
-        for pp in clause.preps:
-            if pp.process is not None:
-                if pp.role == "for":
-                    out.purpose.append(pp.process)
-                continue
-            kinds, ids, one = self._targets(pp, ref)
-            out.excluded += [ex for t in pp.targets for ex in t.excluded]
-            if not kinds or kinds <= {"part", "device"}:
-                continue
-            if kinds == {"workpieces"}:
-                if pp.role in ("goal", "loc", "with") and (processes or moves):
-                    out.partners += [w for w in ids if w not in out.partners]
-                    continue
-                raise InstructionError(f"cannot place '{_text(pp)}' in {ref.where}; {LLM_HINT}")
-            hosted = [op for op in processes if self._hosts(ids, op)]
-            at = min(pp.follows, len(clause.objects)) - 1
-            if pp.role == "source":
-                out.located.append((at, pp))
-            elif pp.role == "via":
-                out.via = ids
-            elif pp.descriptive:
-                out.located.append((at, pp))
-            elif hosted and not (moves and pp.role == "goal"):
-                for op in hosted:
-                    out.hints[op] = [m for m in ids if self.scene.machines_by_id[m].hosts(op)]
-            elif moves and pp.role == "goal":
-                out.dest, out.one = ids, one
-            elif moves and pp.role == "loc":
-                unplaced.append((pp, ids, one))
-            elif processes and pp.role == "goal":
-                raise InstructionError(
-                    f"{_names(ids)} in {ref.where} does not host {processes[-1].value}; "
-                    f"machines that do: {self._hosts_of(processes[-1])}"
-                )
-            else:
-                out.located.append((at, pp))
-        if moves and unplaced and not out.dest:
-            pp, out.dest, out.one = unplaced.pop()
-        for pp, _, _ in unplaced:
-            out.located.append((min(pp.follows, len(clause.objects)) - 1, pp))
-        if moves and not out.dest and out.hints:
-            out.dest = next(iter(out.hints.values()))
-        return out
-
-    def _machine_ids(self, pp: Prep, ref: Referrer) -> list[str]:
-        return self._targets(pp, ref)[1]
-
-    def _targets(self, pp: Prep, ref: Referrer) -> tuple[set[str], list[str], bool]:
-        kinds: set[str] = set()
-        ids: list[str] = []
-        one = True
-        for t in pp.targets:
-            r = ref.refer(t, self.ctx, machines_first=pp.role != "with")
-            if r.kind == "robot":
-                self._robot(r.ids, f"{pp.word} {t.text}", ref.where)
-                continue
-            kinds.add(r.kind)
-            ids += [i for i in r.ids if i not in ids]
-            one = one and r.one
-        if len(kinds) > 1 and not kinds <= {"part", "device"}:
-            raise InstructionError(f"cannot place '{_text(pp)}' in {ref.where}; {LLM_HINT}")
-        return kinds, ids, one
-
-    def _robot(self, ids: list[str], text: str, where: str) -> None:
-        """A named robot is refused (the solver chooses robots); "the robot" is not."""
-        if ids:
-            raise _robot(text, where)
-        note = "robots are chosen by the scheduler among those able to do each operation"
-        if note not in self.notes:
-            self.notes.append(note)
-
-    def _hosts(self, ids: list[str], op: OperationType) -> bool:
-        return any(self.scene.machines_by_id[m].hosts(op) for m in ids)
-
-    def _hosts_of(self, op: OperationType) -> str:
-        return _names([m.id for m in self.scene.machines if m.hosts(op)]) or "none"
 
 
 _WITH_PARTNER = frozenset({OperationType.WELD, OperationType.ASSEMBLE})
@@ -270,18 +210,3 @@ def _ops(verbs: list[Verb], processes: list[OperationType]) -> list[OperationTyp
     """One operation per verb: transports stay, the others take `processes` in turn."""
     it = iter(processes)
     return [T if v.op is T else next(it, v.op) for v in verbs]
-
-
-def _names(ids: list[str]) -> str:
-    return ", ".join(f"'{i}'" for i in ids)
-
-
-def _text(pp: Prep) -> str:
-    return f"{pp.word.replace('_', ' ')} " + " and ".join(t.text for t in pp.targets)
-
-
-def _robot(text: str, where: str) -> InstructionError:
-    return InstructionError(
-        f"the symbolic planner leaves robots to the scheduler and cannot follow '{text}' in "
-        f"{where}; {LLM_HINT}"
-    )

@@ -52,6 +52,7 @@ class Prep:
     process: OperationType | None = None  # "for polishing", "by welding"
     follows: int = 0  # how many object phrases precede it
     descriptive: bool = False  # where something is, not where it goes
+    there: bool = False  # "polish them there": the machine named last
 
 
 @dataclass
@@ -73,6 +74,8 @@ class Clause:
     topic_preps: list[Prep] = field(default_factory=list)
     together: bool = False
     respectively: bool = False
+    gapped: bool = False  # "... and W2 to the bin": the verbs of the clause before
+    repeat: bool = False  # "do the same for V2": the clauses before, for `objects`
     robots: list[Phrase] = field(default_factory=list)  # "use Robot 2 to ...": not followed
 
 
