@@ -50,7 +50,7 @@ class SymbolicPlanner:
             raise InternalError(
                 "the symbolic planner made an invalid plan: " + "; ".join(map(str, problems))
             )
-        notes = [*resolver.notes, *routes.notes]
+        notes = [*parsed.notes, *resolver.notes, *routes.notes]
         return PlanResult(self.name, plan, flexible=True, notes=tuple(dict.fromkeys(notes)))
 
 

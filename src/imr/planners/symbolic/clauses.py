@@ -4,6 +4,7 @@ which they are to happen (see `imr.planners.symbolic.parse` for the grammar)."""
 
 from __future__ import annotations
 
+from imr.errors import InstructionError
 from imr.planners.symbolic.function_words import (
     ADVERBS,
     BEFORE_THAT,
@@ -16,17 +17,21 @@ from imr.planners.symbolic.function_words import (
     THEN_WORDS,
 )
 from imr.planners.symbolic.lexicon import (
+    NEUTRAL_ADJECTIVES,
+    PROCESS_NOUNS,
     VERB_FORMS,
+    VERB_PREFIXES,
     VERBS,
     is_past_participle,
     verb_form,
 )
 from imr.planners.symbolic.phrases import PhraseParser
-from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
+from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Role, Verb
 from imr.vocabulary import OperationType
 
 _CONNECTIVES = THEN_WORDS | BEFORE_THAT | ADVERBS | {",", ":", "and", "but", "so", "first"}
 _COMPOUND_WELD = frozenset({"tack", "spot", "seam"})
+PATH_PARTICLES = frozenset({"down", "up", "along", "across", "over", "past", "out"})
 
 
 class Order:
@@ -59,6 +64,18 @@ class ClauseParser(PhraseParser):
         return before
 
     # -- clauses -------------------------------------------------------------------------
+
+    def _machine_follows(self) -> bool:
+        if not self.starts_phrase(1):
+            return False
+        save = self.pos
+        self.take()
+        try:
+            return self.kind(self.phrase()) == "machine"
+        except InstructionError:
+            return False
+        finally:
+            self.pos = save
 
     def repeat(self) -> Clause | None:
         """'do the same for V2', 'repeat this for W3', 'likewise for the brackets'."""
@@ -96,7 +113,9 @@ class ClauseParser(PhraseParser):
             if base in _COMPOUND_WELD and VERB_FORMS.get(self.word()) == "weld":
                 base = "weld"
                 self.take()
-            verbs.append(Verb(base, VERBS[base], t.text))
+            prefix, dash, _ = t.text.lower().partition("-")
+            manner = prefix if dash and prefix in VERB_PREFIXES else None
+            verbs.append(Verb(base, self.vocab.process_of(base), t.text, manner))
             while self.word() in PARTICLES or (
                 self.word() in PREP_PARTICLES and not self.starts_phrase(1)
             ):
@@ -131,6 +150,18 @@ class ClauseParser(PhraseParser):
                 self.take()
                 if w == ",":
                     self.take()
+            elif w == "," and self.word(1) in ("without", "no") and self.word(2) in PROCESS_NOUNS:
+                self.take()  # ", without polishing"
+            elif w in ("without", "no") and self.word(1) in PROCESS_NOUNS:
+                self.take()  # "without beveling", "(no deburring needed)": nothing to add
+                clause.without.append(self.vocab.process_of(self.take().word))
+                while self.word() in ("it", "them", "needed", "required", "necessary"):
+                    self.take()
+            elif w in PATH_PARTICLES and self._machine_follows():
+                t = self.take()  # "send them down the belt", "route it over the table"
+                role: Role = "via" if w in ("over", "past", "across") else "goal"
+                path = Prep(role, w, t.start, t.end, self.phrases(), follows=len(clause.objects))
+                clause.preps.append(path)
             elif w in PREP_PARTICLES and not self.starts_phrase(1):
                 self.take()
             elif self.is_prep():
@@ -187,6 +218,13 @@ class ClauseParser(PhraseParser):
         objects = self.phrases() if self.starts_phrase() else []
         while self.word() in COPULAS or self.word() in MODALS:
             self.take()
+        if objects and self.word() in NEUTRAL_ADJECTIVES:  # "when a flange is done"
+            end = self.take()
+            return Clause([], objects, [], start.start, end.end, self.sentence, remark=True)
+        if objects and verb_form(self.word()) in ("third", "base"):  # "before it goes ..."
+            sub = self.clause(("third", "base"), loose=True)
+            sub.objects, sub.start = objects, start.start
+            return sub
         if is_past_participle(self.word()) and VERBS[VERB_FORMS[self.word()]] is not (
             OperationType.TRANSPORT
         ):

@@ -81,6 +81,17 @@ MULTIWORD: tuple[tuple[str, ...], ...] = tuple(
         "in parallel",
         "at the same time",
         "as well",
+        "in the meantime",
+        "in addition",
+        "as it is",
+        "as they are",
+        "as is",
+        "as delivered",
+        "as supplied",
+        "as it comes",
+        "as they come",
+        "right away",
+        "straight away",
         "other than",
         "apart from",
         "except for",
@@ -107,7 +118,7 @@ THEN_WORDS = frozenset(
     words(
         "then afterwards next finally subsequently thereafter later after_that after_this "
         "after_which after_doing_so followed_by once_done once_finished when_done "
-        "when_finished"
+        "when_finished meanwhile in_the_meantime in_addition additionally"
     )
 )
 #: "... then do the same for V2": the clauses before, again, for other workpieces.
@@ -127,7 +138,9 @@ COORDINATORS = frozenset(words("and plus as_well_as"))
 #: Politeness and manner: they change nothing in the plan.
 ADVERBS = frozenset(
     words(
-        "please kindly one_after_the_other one_after_another carefully gently thoroughly "
+        "please kindly as_it_is as_they_are as_is as_delivered as_supplied as_it_comes "
+        "as_they_come right_away straight_away straight directly one_after_the_other "
+        "one_after_another carefully gently thoroughly "
         "properly precisely neatly safely quickly "
         "smoothly immediately now also just simply one_by_one one_at_a_time in_turn in_parallel "
         "simultaneously at_the_same_time individually separately as_well too completely fully "
@@ -168,3 +181,9 @@ QUANTIFIER_OF = {"each_of": "each", "all_of": "all", "both_of": "both", "every_o
 MODALS = frozenset(
     words("must should shall will need needs has have is are to be get gets been being")
 )
+
+#: Remarks: "K3 is a spare, so ...", "Bracket B1 needs no edge preparation: ...". A
+#: process named in a remark must be denied or claimed done, else it is no remark.
+NEGATIONS = frozenset(words("no not n't without never none nothing neither nor"))
+CLAIMS = frozenset(words("already was were been came come comes arrived arrives pre upstream"))
+NEEDS = frozenset(words("need needs require requires want wants"))

@@ -20,6 +20,7 @@ class Intent:
     via: list[str] = field(default_factory=list)
     partners: list[str] = field(default_factory=list)  # base or mate; for a move: join them
     checks: list[tuple[list[str], list[str]]] = field(default_factory=list)  # (wps, on any of)
+    lenient: bool = False  # "F1 from the left rack and F2 from the right rack": where they began
 
 
 def pairwise(intent: Intent, where: str) -> list[Intent]:

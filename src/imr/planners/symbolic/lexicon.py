@@ -43,7 +43,8 @@ VERBS: dict[str, OperationType] = {
         words(
             "move place put transport carry bring deliver take transfer load unload offload stack "
             "drop lay send set position convey shift relocate return remove fetch lift store "
-            "deposit dump feed pick hand pass leave ship dispatch collect grab stow throw toss"
+            "deposit dump feed pick hand pass leave ship dispatch collect grab stow throw toss "
+            "clear stage route forward go scrap discard reject"
         ),
         T,
     ),
@@ -72,6 +73,8 @@ _IRREGULAR: dict[str, tuple[str, ...]] = {
     "lap": ("lapped", "laps", "lapping"),
     "grab": ("grabbed", "grabs", "grabbing"),
     "throw": ("threw", "thrown", "throws", "throwing"),
+    "go": ("goes", "went", "gone", "going"),
+    "scrap": ("scrapped", "scraps", "scrapping"),
 }
 
 #: Words with another spelling, mapped to the one the lexicon uses.
@@ -132,7 +135,7 @@ STATE_ADJECTIVES: dict[str, OperationType] = {
 
 #: Adjectives that describe a workpiece without narrowing which one it is.
 NEUTRAL_ADJECTIVES = frozenset(
-    words("finished processed completed done treated machined ready worked new incoming single")
+    words("finished processed completed done treated machined ready worked new incoming single own")
 )
 
 #: Nouns naming the process itself: "for polishing", "by welding", "the polishing".
@@ -186,10 +189,27 @@ KNOWN_ACTIONS = "polish, weld, bevel, assemble and moving"
 LLM_HINT = "for free-form instructions configure an LLM (--model or IMR_LLM_MODEL)"
 
 
+#: "rough-polish", "fine-grind", "pre-chamfered": the verb without its manner.
+VERB_PREFIXES = frozenset(words("rough fine finish pre re hand machine precision"))
+#: Verbs that say where the workpiece goes: "scrap it" -> the scene's scrap bin.
+TO_BIN = frozenset(words("scrap discard reject"))
+#: Canonical verbs: their operation never depends on the scene.
+CANONICAL = frozenset(words("polish weld bevel assemble"))
+
+
 def normalise(word: str) -> str:
-    """Lower case, one spelling."""
+    """Lower case, one spelling, no manner prefix on a verb."""
     word = word.lower().replace("\u2019", "'")
-    return VARIANTS.get(word, word)
+    word = VARIANTS.get(word, word)
+    prefix, dash, rest = word.partition("-")
+    if dash and prefix in VERB_PREFIXES and rest in VERB_FORMS:
+        return rest
+    return word
+
+
+def forms_of(base: str) -> frozenset[str]:
+    """Every form of the verb `base` ('deburr' -> deburr, deburrs, deburring, deburred)."""
+    return frozenset(f for f, b in VERB_FORMS.items() if b == base)
 
 
 def singular(word: str) -> str:

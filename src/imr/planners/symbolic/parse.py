@@ -19,7 +19,7 @@ it; "A before B" keeps it and "A after B" reverses it.
 from __future__ import annotations
 
 from imr.errors import InstructionError
-from imr.planners.symbolic.clauses import ClauseParser, Order
+from imr.planners.symbolic.clauses import Order
 from imr.planners.symbolic.function_words import (
     ADVERBS,
     MODALS,
@@ -31,6 +31,7 @@ from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
     is_past_participle,
 )
+from imr.planners.symbolic.remarks import RemarkParser
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Parsed, Phrase, Prep
 from imr.planners.symbolic.tokens import sentences, tokenize
@@ -39,7 +40,7 @@ from imr.scene.models import Scene
 _CAUSATIVES = frozenset({"use", "have", "let", "get", "make", "ask", "tell", "instruct"})
 
 
-class _SentenceParser(ClauseParser):
+class _SentenceParser(RemarkParser):
     _stuck = -1  # where the last round of the sentence loop began
     robots: list[Phrase]
 
@@ -50,9 +51,18 @@ class _SentenceParser(ClauseParser):
         forms: tuple[str, ...] = ("base",)
         topic, topic_preps, mode = self._topic()
         if mode == "passive":
-            forms = ("past",)
+            forms = ("past", "third")
         elif mode == "robot":
             forms = ("base", "third")
+        elif mode in ("needs", "remark"):
+            out.add(self.pending, before_last=before)
+            before = False
+            if mode == "needs":
+                forms = ("past", "third", "base")
+                self._trailing_subordinates(out, self.pending)
+        elif (heading := self._heading()) is not None:
+            out.add(heading, before_last=before)
+            before = False
         robots = self.robots
         first_clause = len(out.clauses)
         fresh = True
@@ -130,6 +140,7 @@ class _SentenceParser(ClauseParser):
         except InstructionError:
             self.pos = save
             return None, [], ""
+        after = self.pos
         modal = False
         while self.word() in MODALS or self.word() in ADVERBS or self.word() in THEN_WORDS:
             modal = modal or self.word() in MODALS
@@ -139,6 +150,15 @@ class _SentenceParser(ClauseParser):
         if self.is_verb(forms=("base", "third")) and all(self._robot(p) for p in topic):
             self.robots = topic  # "the robots should polish ...", "Robot 1 polishes ..."
             return None, [], "robot"
+        self.pos = after
+        needs = self._needs(topic, preps)
+        if needs is not None:
+            self.pending = needs
+            return None, [], "needs"
+        remark = self._remark(topic, start=save)
+        if remark is not None:
+            self.pending = remark
+            return None, [], "remark"
         self.pos = save
         return None, [], ""
 
@@ -148,11 +168,16 @@ class _SentenceParser(ClauseParser):
         return self.vocab.is_robot(ph.words)
 
     def _described(self) -> tuple[list[Phrase], list[Prep]]:
+        """Phrases and where they are: 'G5 on the left rack and G6 on the right rack'."""
         topic = self.phrases()
         preps: list[Prep] = []
-        while self.is_prep() and self.word() != "to":
-            preps.append(self.prep(follows=len(topic), descriptive=True))
-        return topic, preps
+        while True:
+            while self.is_prep() and self.word() != "to":
+                preps.append(self.prep(follows=len(topic), descriptive=True))
+            if not (preps and self.word() in (",", "and") and self.is_entity(1)):
+                return topic, preps
+            self.take()
+            topic += self.phrases()
 
 
 def parse(text: str, scene: Scene, vocab: SceneWords) -> Parsed:
@@ -161,11 +186,14 @@ def parse(text: str, scene: Scene, vocab: SceneWords) -> Parsed:
         raise InstructionError("the instruction is empty: say which workpieces to process")
     out = Order()
     spans: list[tuple[int, int]] = []
+    notes: list[str] = []
     for index, sentence in enumerate(sentences(tokens)):
         spans.append((sentence[0].start, sentence[-1].end))
-        _SentenceParser(text, sentence, index, vocab).parse(out)
+        parser = _SentenceParser(text, sentence, index, vocab)
+        parser.parse(out)
+        notes += parser.notes
     if not out.clauses:
         raise InstructionError(
             "the instruction has no action: say what to do with which workpieces"
         )
-    return Parsed(text, out.clauses, out.order, spans)
+    return Parsed(text, out.clauses, out.order, spans, notes)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import cast
 
+from imr.errors import InstructionError
 from imr.planners.symbolic.function_words import (
     ADVERBS,
     COORDINATORS,
@@ -28,6 +29,7 @@ from imr.planners.symbolic.function_words import (
     RELATIVES,
 )
 from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, singular
+from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Phrase, Prep, Role
 from imr.planners.symbolic.wordclass import WordClasses
 
@@ -183,11 +185,26 @@ class PhraseParser(WordClasses):
                 if not self.is_prep():
                     raise self.fail()
                 ph.modifiers.append(self.prep(descriptive=True))
+            elif w == "," and self.word(1) in ("which", "who") and self._aside():
+                continue  # "L3, which is misshapen, ...": a remark
             elif w in EXCEPT_WORDS and self.starts_phrase(1) and self.word(1) != "first":
                 self.take()
                 ph.excluded += self.phrases()
             else:
                 return ph
+
+    def _aside(self) -> bool:
+        """Skip ', which is misshapen,' when it asks for nothing."""
+        end = self.pos + 2
+        while end < len(self.tokens) and self.tokens[end].word != ",":
+            end += 1
+        if not harmless(self.tokens[self.pos + 2 : end]):
+            return False
+        self.notes.append(
+            f"remark: {self.span_text(self.tokens[self.pos + 1].start, self.tokens[end - 1].end)!r}"
+        )
+        self.pos = min(end + 1, len(self.tokens))
+        return True
 
     def phrases(self, alike: bool = False) -> list[Phrase]:
         """Coordinated phrases; with `alike` (after a preposition), only phrases that name the
@@ -203,7 +220,8 @@ class PhraseParser(WordClasses):
             if seps and self.starts_phrase() and not self.is_verb() and not self.unknown_word():
                 nxt = self.phrase()
                 gapping = alike and self.is_prep() and self.word() not in ("of", "for", "by")
-                if not gapping and (not alike or self.kind(nxt) in (None, self.kind(out[0]))):
+                kinds = {self.kind(nxt), self.kind(out[0])} - {None}
+                if not gapping and (not alike or len(kinds) < 2):
                     out.append(nxt)  # not "onto housing 1 and cover 2 onto housing 2"
                     continue
             self.pos = save
@@ -214,11 +232,20 @@ class PhraseParser(WordClasses):
         role = cast(Role, PREP_ROLES[t.word])
         pp = Prep(role, t.word, t.start, t.end, follows=follows, descriptive=descriptive)
         if role in ("by", "for") and self.word() in PROCESS_NOUNS:
-            pp.process = PROCESS_NOUNS[self.word()]
+            pp.process = self.vocab.process_of(self.word())
             pp.end = self.take().end
             return pp
-        if not self.starts_phrase():
-            raise self.fail()
-        pp.targets = self.phrases(alike=True)
+        save = self.pos
+        try:
+            if not self.starts_phrase():
+                raise self.fail()
+            pp.targets = self.phrases(alike=True)
+        except InstructionError:
+            if role != "for":
+                raise
+            self.pos = save  # "for the next cycle": a purpose, not followed
+            while not self.at_end() and self.word() not in (",", "and", "then", ":"):
+                self.take()
         pp.end = self.tokens[self.pos - 1].end
+        pp.said = self.span_text(pp.start, pp.end)
         return pp

@@ -6,8 +6,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from imr.errors import InstructionError
+from imr.planners.symbolic.context import Context
 from imr.planners.symbolic.lexicon import LLM_HINT
-from imr.planners.symbolic.refer import Context, Referrer
+from imr.planners.symbolic.refer import Referrer
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
@@ -48,6 +49,14 @@ class PlaceReader:
                 if not self.ctx.place:
                     raise InstructionError(f"'{pp.word}' in {ref.where} names no machine before it")
                 kinds, ids, one = {"machines"}, list(self.ctx.place), True
+            elif pp.role == "for":  # "for a quality check", "for the next cycle"
+                try:
+                    kinds, ids, one = self._targets(pp, ref) if pp.targets else (set(), [], False)
+                except InstructionError:
+                    kinds = set()
+                if kinds != {"workpieces"}:
+                    self.notes.append(f"not followed: {pp.said!r}")
+                    continue
             else:
                 kinds, ids, one = self._targets(pp, ref)
             out.excluded += [ex for t in pp.targets for ex in t.excluded]
@@ -56,6 +65,7 @@ class PlaceReader:
             if kinds == {"workpieces"}:
                 if pp.role in ("goal", "loc", "with") and (processes or moves):
                     out.partners += [w for w in ids if w not in out.partners]
+                    self.ctx.mentioned += [w for w in ids if w not in self.ctx.mentioned]
                     continue
                 raise InstructionError(f"cannot place '{_text(pp)}' in {ref.where}; {LLM_HINT}")
             hosted = [op for op in processes if self._hosts(ids, op)]

@@ -9,17 +9,17 @@ refused rather than guessed.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
 from imr.errors import InstructionError
+from imr.planners.symbolic.context import Context
 from imr.planners.symbolic.joins import assemblies, base_and_parts
 from imr.planners.symbolic.lexicon import PART_NOUNS, is_plural, singular, state_word
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Phrase, Prep, listing, not_understood
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.vocabulary import RESULT_STATE
 
 RefKind = Literal["workpieces", "machines", "part", "device", "robot"]
 _ID_LIKE = frozenset("0123456789")
@@ -31,32 +31,6 @@ class Ref:
     ids: list[str] = field(default_factory=list)
     one: bool = False  # machines: one meant ("the bin"), not any of them ("a bin")
     tier: int = 2  # how well the words fit (2: by the head noun)
-
-
-@dataclass
-class Context:
-    """What the instruction has said so far, for pronouns and definite descriptions."""
-
-    mentioned: list[str] = field(default_factory=list)
-    last: list[str] = field(default_factory=list)
-    topic: list[str] | None = None
-    gained: dict[str, set[OperationType]] = field(default_factory=dict)  # by earlier clauses
-    #: the next clause's objects, for "before welding them, polish the plates"
-    ahead: Callable[[], list[str] | None] | None = None
-
-    #: the machines named last, for "there"
-    place: list[str] = field(default_factory=list)
-    #: the clause's own objects while its places are read, for "onto its housing"
-    owners: list[str] | None = None
-    #: the bases or mates the clause names, for "mount a hinge on each panel"
-    partners: list[str] = field(default_factory=list)
-
-    def later(self) -> list[str]:
-        return (self.ahead() if self.ahead else None) or []
-
-    def mention(self, ids: list[str]) -> None:
-        self.mentioned += [i for i in ids if i not in self.mentioned]
-        self.last = list(ids)
 
 
 class Referrer:
@@ -170,6 +144,8 @@ class Referrer:
         if ph.pronoun in ("all", "every"):
             return list(ctx.topic or [w.id for w in self.scene.workpieces])
         ids = ctx.last or ctx.later()
+        if (ph.pronoun == "both" or ph.quantifier == "both") and len(ids) != 2:
+            ids = sorted(ctx.recent[:2], key=self.order.__getitem__)  # the last two named
         if not ids:
             raise InstructionError(
                 f"'{ph.text}' in {self.where} refers to no workpiece named before it"
@@ -211,6 +187,12 @@ class Referrer:
         if ph.possessive:
             owners = set(ctx.last if ctx.owners is None else ctx.owners)
             base = [w for w in base if base_and_parts(self.scene, w) & owners]
+        elif (
+            ctx.owners
+            and len(base) > 1
+            and (onto := [w for w in base if base_and_parts(self.scene, w) & set(ctx.owners)])
+        ):
+            base = onto  # "press B1 into the motor housing": the housing B1 goes onto
         elif ctx.partners and ph.determiner in ("a", "an", "the", None) and len(base) > 1:
             mates = set(ctx.partners)
             fit = [w for w in base if base_and_parts(self.scene, w) & mates]
@@ -218,7 +200,9 @@ class Referrer:
                 mates & {m for w in fit for m in base_and_parts(self.scene, w)}
             ):
                 return fit  # one part for each base named
-        anaphoric = ph.quantifier not in ("all", "every") and ph.determiner not in ("a", "an")
+        anaphoric = ph.quantifier not in ("all", "every") and (
+            ph.determiner not in ("a", "an") or ctx.generic  # "when a flange is done"
+        )
         return self._pick(ph, base, anaphoric, ctx)
 
     def _by_state(self, words: list[str], base: list[str], ctx: Context, ph: Phrase) -> list[str]:
@@ -277,6 +261,7 @@ class Referrer:
             )
         singular_noun = bool(ph.words) and not is_plural(ph.words[-1]) and wanted is None
         distributive = ph.quantifier in ("each", "every", "all") or ph.possessive
+        distributive = distributive or (ctx is not None and ctx.generic)
         seen_before = ctx is not None and all(w in ctx.mentioned for w in base)
         if singular_noun and len(base) > 1 and not distributive and not seen_before:
             raise InstructionError(

@@ -19,14 +19,15 @@ from __future__ import annotations
 from contextlib import suppress
 
 from imr.errors import InstructionError
+from imr.planners.symbolic.context import Context
 from imr.planners.symbolic.intents import Intent, pairwise
-from imr.planners.symbolic.lexicon import words
+from imr.planners.symbolic.lexicon import TO_BIN, words
 from imr.planners.symbolic.places import PlaceReader, Places
-from imr.planners.symbolic.refer import Context, Referrer
+from imr.planners.symbolic.refer import Referrer
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Clause, Parsed, Phrase, Verb, quoted
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.vocabulary import MachineKind, OperationType
 
 T = OperationType.TRANSPORT
 _JOINING = frozenset(words("join attach connect fasten affix couple"))
@@ -85,6 +86,27 @@ class Resolver(PlaceReader):
         self.ctx.mention(objects)
         return copies
 
+    def _manner(self, verb: Verb, op: OperationType) -> list[str]:
+        """'rough-polish' on the 'Rough polishing table' when the scene has one."""
+        if verb.manner is None:
+            return []
+        return [
+            m.id
+            for m in self.scene.machines
+            if m.hosts(op) and verb.manner in m.id.lower().replace("-", " ").split()
+        ]
+
+    def _bins(self, verb: str, where: str) -> list[str]:
+        """Where 'scrap', 'discard' or 'reject' sends a workpiece: the scene's bin, or the
+        bins named for it ('Scrap bin', 'Reject bin')."""
+        bins = [m.id for m in self.scene.machines if m.kind is MachineKind.BIN]
+        named = [
+            b for b in bins if {"scrap", "reject", "waste", "discard"} & set(b.lower().split())
+        ]
+        if not (named or bins):
+            raise InstructionError(f"'{verb}' in {where} needs a bin, and the scene has none")
+        return named or bins
+
     def _topic(self, clause: Clause, ref: Referrer) -> list[str] | None:
         if clause.topic is None:
             return None
@@ -140,6 +162,15 @@ class Resolver(PlaceReader):
         return out
 
     def _clause(self, clause: Clause, ref: Referrer, where: str) -> list[Intent]:
+        if not clause.verbs:  # a remark: it names what the next clause's pronouns mean
+            self.ctx.generic = True  # "when a flange is done": each flange
+            try:
+                objects = self._objects(clause.objects, ref)
+            finally:
+                self.ctx.generic = False
+            if objects:
+                self.ctx.mention(objects)
+            return []
         for robot in clause.robots:
             self._objects([robot], ref)  # refused if it names one robot
         verbs = clause.verbs
@@ -175,6 +206,9 @@ class Resolver(PlaceReader):
             if at < 0:
                 checks.append((objects, self._machine_ids(pp, ref)))
         ops = _ops(verbs, processes)
+        for op in clause.without:
+            if op in ops or op in places.purpose:
+                raise InstructionError(f"{where} asks for {op.value} and for none")
         last_move = max((i for i, op in enumerate(ops) if op is T), default=-1)
         intents: list[Intent] = []
         for i, (verb, op) in enumerate(zip(verbs, ops, strict=True)):
@@ -184,15 +218,19 @@ class Resolver(PlaceReader):
             if op is T:
                 intent.machines, intent.one, intent.via = places.dest, places.one, places.via
                 intent.partners = places.partners
+                if verb.base in TO_BIN and not intent.machines and not intent.partners:
+                    intent.machines = self._bins(verb.base, where)  # "scrap it"
             else:
-                intent.machines = places.hints.get(op, [])
+                intent.machines = places.hints.get(op, []) or self._manner(verb, op)
                 intent.partners = places.partners if op in _WITH_PARTNER else []
+            intent.lenient = clause.gapped
             intents.append(intent)
         for op in places.purpose:
             intents.append(Intent(op, list(objects), where, op.value, list(places.dest)))
         if clause.respectively:
             intents = [one for intent in intents for one in pairwise(intent, where)]
-        intents[0].checks = checks
+        if intents:
+            intents[0].checks = checks
         self.ctx.mention(objects)
         if clause.gapped:  # "W1 to A and W2 to B, then polish them": them are both
             self.ctx.last = [*dict.fromkeys([*before, *objects])]

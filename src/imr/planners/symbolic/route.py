@@ -91,7 +91,8 @@ class Router:
     def _check(self, intent: Intent) -> None:
         for wps, machines in intent.checks:
             for wp in wps:
-                if self.loc.get(wp) not in machines:
+                began = self.scene.initial_location.get(wp)
+                if self.loc.get(wp) not in machines and not (intent.lenient and began in machines):
                     names = _names(machines)
                     hosts = any(self.scene.machines_by_id[m].hosts(intent.op) for m in machines)
                     why = "" if hosts else f", and {names} does not host {intent.op.value}"
@@ -241,7 +242,7 @@ class Router:
         reach = [(m, p) for m in candidates if (p := path_to(m)) is not None]
         if not reach:
             raise self.graph.unreachable(wp, self.loc[wp], candidates[0])
-        return min(reach, key=lambda mp: (self.load[mp[0]], len(mp[1]), self.graph.index[mp[0]]))[0]
+        return min(reach, key=lambda mp: (len(mp[1]), self.load[mp[0]], self.graph.index[mp[0]]))[0]
 
     def _join(self, wp: str, base: str, intent: Intent) -> str:
         """Where `wp` is welded or assembled onto `base`; both are brought there."""

@@ -14,19 +14,24 @@ import re
 from dataclasses import dataclass
 
 from imr.planners.symbolic.lexicon import (
+    CANONICAL,
     DEVICE_WORDS,
     GENERIC_MACHINE_NOUNS,
     GENERIC_WORKPIECE_NOUNS,
     KIND_NAMES,
     NEUTRAL_ADJECTIVES,
     PART_NOUNS,
+    PROCESS_NOUNS,
     ROBOT_NOUNS,
+    VERB_FORMS,
+    VERBS,
+    forms_of,
     singular,
     state_word,
 )
 from imr.planners.symbolic.tokens import split_words
 from imr.scene.models import Scene
-from imr.vocabulary import MachineKind
+from imr.vocabulary import MachineKind, OperationType
 
 _TRAILING_NUMBER = re.compile(r"^(.*?)[\s_-]*0*(\d+)$")
 _PREFIX_WORDS = frozenset({"w", "wp", "p", "workpiece", "part", "piece", "item"})
@@ -53,6 +58,7 @@ class Named:
 
 class SceneWords:
     def __init__(self, scene: Scene) -> None:
+        self.scene = scene
         self.workpieces = [self._workpiece(w.id, w.type) for w in scene.workpieces]
         self.machines = [self._machine(m.id, m.kind) for m in scene.machines]
         self.robot_words = frozenset(w for r in scene.robots for w in _words(r.id)) | ROBOT_NOUNS
@@ -105,10 +111,11 @@ class SceneWords:
     def workpieces_tiered(self, words: list[str]) -> tuple[int, list[str] | None]:
         """How well (2: by its head noun, 1: by another word, 0: generic) and which."""
         ws = [singular(w) for w in words if w not in NEUTRAL_ADJECTIVES and not state_word(w)]
+        ws = [p for w in ws for p in self._parts(w)]
         if not ws:
             return 0, [n.id for n in self.workpieces]
         head, mods = ws[-1], set(ws[:-1])
-        fits = [n for n in self.workpieces if mods <= n.words]
+        fits = [n for n in self.workpieces if all(_fits(m, n.words) for m in mods)]
         if head in GENERIC_WORKPIECE_NOUNS:
             return 0, [n.id for n in fits] or None
         strong = [n.id for n in fits if head in n.heads]
@@ -150,6 +157,24 @@ class SceneWords:
             return 2, strong
         return (1, weak) if weak else (0, generic or None)
 
+    def process_of(self, word: str) -> OperationType:
+        """The process a verb or process noun asks for. A synonym that names a machine of
+        the scene means what that machine does: 'deburr' at a deburring station that
+        bevels is a bevel, at a deburring table that polishes a polish."""
+        base = VERB_FORMS.get(word, word)
+        op = VERBS.get(base) or PROCESS_NOUNS[word]
+        if base in CANONICAL or op is OperationType.TRANSPORT:
+            return op
+        forms = forms_of(base)
+        done = {
+            o
+            for m in self.scene.machines
+            if forms & set(split_words(m.id))
+            for o in m.operations
+            if o is not OperationType.TRANSPORT
+        }
+        return done.pop() if len(done) == 1 else op
+
     def words_of(self, ident: str) -> frozenset[str]:
         """The words that may follow an id and still name the same thing."""
         for n in self.workpieces:
@@ -170,4 +195,21 @@ class SceneWords:
 
     def unknown(self, words: list[str]) -> list[str]:
         known = self.vocabulary | NEUTRAL_ADJECTIVES | PART_NOUNS | DEVICE_WORDS
-        return [w for w in words if singular(w) not in known and not state_word(w)]
+        return [
+            w
+            for w in words
+            if not state_word(w)
+            and not all(p in known or any(_fits(p, {k}) for k in known) for p in self._parts(w))
+        ]
+
+    def _parts(self, word: str) -> list[str]:
+        """'l-brackets' -> 'l', 'bracket' when the scene knows no 'l-bracket'."""
+        word = singular(word)
+        if "-" not in word or word in self.vocabulary:
+            return [word]
+        return [singular(p) for p in word.split("-") if p]
+
+
+def _fits(word: str, scene_words: frozenset[str] | set[str]) -> bool:
+    """A word of a description fits a scene word it equals or begins ('l' of 'l-shaped')."""
+    return word in scene_words or any(w.startswith(word + "-") for w in scene_words)

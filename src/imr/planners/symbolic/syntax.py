@@ -52,6 +52,7 @@ class Prep:
     process: OperationType | None = None  # "for polishing", "by welding"
     follows: int = 0  # how many object phrases precede it
     descriptive: bool = False  # where something is, not where it goes
+    said: str = ""  # a purpose the planner does not follow: "for the next cycle"
     there: bool = False  # "polish them there": the machine named last
 
 
@@ -60,6 +61,7 @@ class Verb:
     base: str
     op: OperationType
     text: str
+    manner: str | None = None  # "rough" of "rough-polish": a machine may be named for it
 
 
 @dataclass
@@ -76,6 +78,9 @@ class Clause:
     respectively: bool = False
     gapped: bool = False  # "... and W2 to the bin": the verbs of the clause before
     repeat: bool = False  # "do the same for V2": the clauses before, for `objects`
+    #: a remark ("K3 is a spare"), or "when a flange is done": names workpieces, does nothing
+    remark: bool = False
+    without: list[OperationType] = field(default_factory=list)  # "without polishing"
     robots: list[Phrase] = field(default_factory=list)  # "use Robot 2 to ...": not followed
 
 
@@ -87,6 +92,7 @@ class Parsed:
     clauses: list[Clause]
     order: list[int]
     sentences: list[tuple[int, int]]  # character span of each sentence
+    notes: list[str] = field(default_factory=list)  # words read as remarks, and so on
 
 
 def quoted(text: str, start: int, end: int) -> str:
@@ -112,6 +118,7 @@ class Cursor:
         self.tokens = tokens
         self.pos = 0
         self.sentence = sentence
+        self.notes: list[str] = []
 
     def tok(self, k: int = 0) -> Token | None:
         i = self.pos + k
