@@ -38,6 +38,7 @@ SCENES = {
     "relay": DATA / "planner" / "relay.json",
     "joining": DATA / "planner" / "joining.json",
     "door": DATA / "planner" / "door.json",
+    "finishing": DATA / "planner" / "finishing.json",
     "paper": ROOT / "src/imr/examples/polishing/scene.json",
     "capacity_one": DATA / "programs/polish_capacity_one/scene.json",
     "polish_bevel": DATA / "programs/single_robot_polish_bevel/scene.json",
@@ -614,7 +615,93 @@ AGAIN = [
     ),
 ]
 
-CASES = [*POLISH, *MOVE, *BEVEL, *WELD, *ASSEMBLE, *ORDER, *REFERENCES, *MORE, *AGAIN]
+ROUGH, FINE, XFER = "> Rough polishing table", "> Fine polishing table", "> Transfer table"
+REMARKS = [
+    case("cell", "W5 is already polished, so put it on the belt.", route("W5", P2, WT, BELT)),
+    case("cell", "W3 is scratched; drop it into the scrap bin.", route("W3", P1, WT, BIN)),
+    case("cell", "W1 needs no beveling: polish it and put it on the belt.", W1_POLISH_BELT),
+    case(
+        "cell",
+        "Process W1 completely: bevel it, weld it and put it on the belt.",
+        route("W1", P1, BEV, "bevel", WT, "weld", BELT),
+    ),
+    case("door", "Hinge-02 is a spare, so put it into the tote.", route("Hinge-02", RACK, TOTE)),
+    case("cell", "Throw W3, which is misshapen, into the scrap bin.", route("W3", P1, WT, BIN)),
+    case("cell", "Scrap W4.", route("W4", P2, WT, BIN)),
+    case("finishing", "Scrap W3.", route("W3", "Rack", "> Reject bin")),
+    case(
+        "cell",
+        "W2 only needs polishing; afterwards put it on the belt.",
+        route("W2", P1, TA, "polish", BELT),
+    ),
+    case(
+        "cell",
+        "W1 needs its edges beveled before it goes onto the conveyor belt.",
+        route("W1", P1, BEV, "bevel", BELT),
+    ),
+    case(
+        "cell",
+        "Both steel plates on pallet 1 need their edges chamfered and then polished.",
+        route("W1", P1, BEV, "bevel", TA, "polish"),
+        route("W2", P1, BEV, "bevel", TB, "polish"),
+    ),
+    case(
+        "cell",
+        "Polish W1 and W2. When a plate is done, put it on the belt.",
+        route("W1", P1, TA, "polish", BELT),
+        route("W2", P1, TB, "polish", BELT),
+    ),
+    case(
+        "cell",
+        "Weld W1 without beveling it and put it on the belt.",
+        route("W1", P1, WT, "weld", BELT),
+    ),
+    case(
+        "cell",
+        "Polish W1 and W2 (no beveling needed), then put both on the belt.",
+        route("W1", P1, TA, "polish", BELT),
+        route("W2", P1, TB, "polish", BELT),
+    ),
+    case("cell", "Put W4 on the belt as it is.", route("W4", P2, WT, BELT)),
+    case("cell", "Send W1 straight down the conveyor belt.", route("W1", P1, WT, BELT)),
+    case("cell", "Route W2 over the welding table to the scrap bin.", route("W2", P1, WT, BIN)),
+    case(
+        "cell",
+        "Polish W1 and bevel W2; put both on the belt.",
+        route("W1", P1, TA, "polish", BELT),
+        route("W2", P1, BEV, "bevel", BELT),
+    ),
+    case(
+        "cell",
+        "Polish W1. Meanwhile, bevel W2.",
+        route("W1", P1, TA, "polish"),
+        route("W2", P1, BEV, "bevel"),
+    ),
+    case(
+        "cell",
+        "Polish W1 and drop it in the scrap bin for a later check.",
+        route("W1", P1, TA, "polish", BIN),
+    ),
+    case(
+        "finishing",
+        "Deburr W1 and then polish it.",
+        route("W1", "Rack", "> Deburring station", "bevel", ROUGH, "polish"),
+    ),
+    case(
+        "finishing",
+        "Rough-polish W2 and fine-polish W3.",
+        route("W2", "Rack", ROUGH, "polish"),
+        route("W3", "Rack", XFER, FINE, "polish"),
+    ),
+    case("finishing", "Grind W1.", route("W1", "Rack", ROUGH, "polish")),
+    case(
+        "finishing",
+        "Deburr and fine-polish W1, then send it down the belt.",
+        route("W1", "Rack", "> Deburring station", "bevel", XFER, FINE, "polish", "> Belt"),
+    ),
+]
+
+CASES = [*POLISH, *MOVE, *BEVEL, *WELD, *ASSEMBLE, *ORDER, *REFERENCES, *MORE, *AGAIN, *REMARKS]
 
 
 def _example_ops(folder: Path) -> list[Op]:
@@ -858,6 +945,21 @@ REFUSALS = [
         "paper",
         "Do the same for W2.",
         '"Do the same for W2" repeats nothing said before it',
+    ),
+    (
+        "cell",
+        "W1 needs polishing badly.",
+        f"cannot understand 'badly' in \"W1 needs polishing badly\"; {HINT}",
+    ),
+    (
+        "cell",
+        "W1 is to the left: bevel it.",
+        f"cannot understand 'W1' in \"W1 is to the left: bevel it\": {ACTIONS}; {HINT}",
+    ),
+    (
+        "cell",
+        "Polish W1 without polishing it.",
+        '"Polish W1 without polishing it" asks for polish and for none',
     ),
     (
         "joining",
@@ -1211,6 +1313,15 @@ def test_every_transport_verb_moves_to_the_named_machine(
     place = data.draw(st.sampled_from(CELL_MOVES[machine]))
     text = f"{verb.capitalize()} {wp} {place}."
     assert ops_of(plan("cell", text).plan) == route("W1", P1, f"> {machine}"), text
+
+
+def test_remarks_and_purposes_not_followed_are_noted() -> None:
+    assert plan("cell", "W1 needs no beveling: polish it.").notes == (
+        "remark: 'needs no beveling'",
+    )
+    assert plan("cell", "Polish W1 for a later check.").notes == (
+        "not followed: 'for a later check'",
+    )
 
 
 def test_a_generic_robot_is_not_a_choice_of_robot() -> None:

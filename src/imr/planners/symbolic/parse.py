@@ -65,7 +65,7 @@ class _SentenceParser(RemarkParser):
             before = False
         robots = self.robots
         first_clause = len(out.clauses)
-        fresh = True
+        fresh = mode != "needs"
         while not self.at_end():
             save = self.pos
             if save == self._stuck:
@@ -155,7 +155,7 @@ class _SentenceParser(RemarkParser):
         if needs is not None:
             self.pending = needs
             return None, [], "needs"
-        remark = self._remark(topic, start=save)
+        remark = self._remark(topic, start=save, preps=preps)
         if remark is not None:
             self.pending = remark
             return None, [], "remark"

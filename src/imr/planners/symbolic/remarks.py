@@ -63,7 +63,7 @@ class RemarkParser(ClauseParser):
             self.pos = save
             return None
         clause = Clause(verbs, topic, [], start.start, start.end, self.sentence)
-        clause.topic_preps = preps
+        clause.preps = list(preps)  # "both plates on pallet 1 need ...": they narrow
         self._adjuncts(clause)
         return clause
 
@@ -72,7 +72,11 @@ class RemarkParser(ClauseParser):
         return is_past_participle(w) and VERBS[VERB_FORMS[w]] is not OperationType.TRANSPORT
 
     def _remark(
-        self, topic: list[Phrase], start: int, lead: list[Token] | None = None
+        self,
+        topic: list[Phrase],
+        start: int,
+        lead: list[Token] | None = None,
+        preps: list[Prep] | None = None,
     ) -> Clause | None:
         """'K3 is a spare, so ...', 'Bushing S2 is cracked; ...': the workpieces it names."""
         if not all(self._names_workpieces(p) for p in topic):
@@ -89,7 +93,8 @@ class RemarkParser(ClauseParser):
             if self.word() in ("so", "then"):
                 self.take()
         first = self.tokens[start]
-        clause = Clause([], topic, [], first.start, words[-1].end, self.sentence, remark=True)
+        clause = Clause([], topic, list(preps or []), first.start, words[-1].end, self.sentence)
+        clause.remark = True
         self.notes.append(f"remark: {self.span_text(words[0].start, words[-1].end)!r}")
         return clause
 

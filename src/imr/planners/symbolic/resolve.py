@@ -164,8 +164,11 @@ class Resolver(PlaceReader):
     def _clause(self, clause: Clause, ref: Referrer, where: str) -> list[Intent]:
         if not clause.verbs:  # a remark: it names what the next clause's pronouns mean
             self.ctx.generic = True  # "when a flange is done": each flange
+            near = Places(
+                located=[(min(p.follows, len(clause.objects)) - 1, p) for p in clause.preps]
+            )
             try:
-                objects = self._objects(clause.objects, ref)
+                objects = self._objects(clause.objects, ref, near)
             finally:
                 self.ctx.generic = False
             if objects:
