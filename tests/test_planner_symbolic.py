@@ -663,6 +663,12 @@ REMARKS = [
         route("W2", P1, TB, "polish", BELT),
     ),
     case("cell", "Put W4 on the belt as it is.", route("W4", P2, WT, BELT)),
+    case(
+        "cell",
+        "Polish all steel plates but not W4, then put them on the belt.",
+        route("W1", P1, TA, "polish", BELT),
+        route("W2", P1, TB, "polish", BELT),
+    ),
     case("cell", "Send W1 straight down the conveyor belt.", route("W1", P1, WT, BELT)),
     case("cell", "Route W2 over the welding table to the scrap bin.", route("W2", P1, WT, BIN)),
     case(
@@ -960,6 +966,21 @@ REFUSALS = [
         "cell",
         "Polish W1 without polishing it.",
         '"Polish W1 without polishing it" asks for polish and for none',
+    ),
+    (
+        "cell",
+        "Polish W1 or W2.",
+        f"cannot understand 'or', 'W2' in \"Polish W1 or W2\"; {HINT}",
+    ),
+    (
+        "cell",
+        "Do not move W1.",
+        f"cannot understand 'Do' in \"Do not move W1\": {ACTIONS}; {HINT}",
+    ),
+    (
+        "cell",
+        "Polish W1 if it is rough.",
+        f"cannot understand 'if', 'it', 'is', 'rough' in \"Polish W1 if it is rough\"; {HINT}",
     ),
     (
         "joining",

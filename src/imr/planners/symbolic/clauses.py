@@ -166,10 +166,11 @@ class ClauseParser(PhraseParser):
                 self.take()
             elif self.is_prep():
                 clause.preps.append(self.prep(follows=len(clause.objects)))
-            elif w in PARTICLES:
-                clause.together = clause.together or w == "together"
-                self.take()
-            elif w in ADVERBS or (w in ("all", "both", "each") and not self.starts_phrase(1)):
+            elif (
+                w in PARTICLES  # "pick the plates up", "weld them together"
+                or w in ADVERBS
+                or (w in ("all", "both", "each") and not self.starts_phrase(1))  # "them all"
+            ):
                 self.take()
             elif w == "first" and self.word(1) in ("", ",", "and", "then", "before"):
                 self._first = True

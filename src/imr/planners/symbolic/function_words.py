@@ -93,6 +93,8 @@ MULTIWORD: tuple[tuple[str, ...], ...] = tuple(
         "right away",
         "straight away",
         "other than",
+        "but not",
+        "and not",
         "apart from",
         "except for",
         "each one",
@@ -132,7 +134,9 @@ SUBORDINATORS: dict[str, str] = {
     "when": "after",
     "as_soon_as": "after",
 }
-EXCEPT_WORDS = frozenset(words("except except_for excluding but other_than apart_from"))
+EXCEPT_WORDS = frozenset(
+    words("except except_for excluding but other_than apart_from but_not and_not")
+)
 COORDINATORS = frozenset(words("and plus as_well_as"))
 
 #: Politeness and manner: they change nothing in the plan.

@@ -1,19 +1,30 @@
 """Instruction -> clauses, and the order in which they are to happen.
 
     instruction := sentence ( (. | ! | ? | ;) sentence )*
-    sentence    := [topic] clause ( connective+ ( clause | gapped ) )*
-    topic       := "for" phrases (":" | ",")          -- "For both shells: ..."
-                 | phrases modal* "be"                -- "W1 must be polished and ..."
+    sentence    := [marker] [opening] clause ( connective+ ( clause | gapped | repeat ) )*
+    opening     := "for" phrases (":" | ",")                 -- "For both shells: ..."
+                 | phrases modal+ participle ...             -- "W1 must be polished and ..."
+                 | ("use" | "have" | "let") robot ["to"]      -- "Use the robot to ..."
+                 | robot [modal] verb ...                    -- "The robots should polish ..."
+                 | phrases ["only"] "needs" process+         -- "V3 only needs polishing"
+                 | phrases remark (":" | ", so" | "so" | end) -- "K3 is a spare, so ..."
+                 | words phrases words ":"                   -- "Run B1 through the line: ..."
     clause      := [subordinate ","] verbs [phrases] adjunct* subordinate*
-    verbs       := verb ( ("and" | ",") verb )*       -- "grind and polish"
-    adjunct     := prep | particle | adverb | "first" | "to" clause
-    subordinate := ("before" | "after" | "once" | "when") ( gerund-clause | [phrases
-                   copula] state-adjective | phrases )
-    gapped      := phrases adjunct*                   -- "... and W2 on table 2"
+    verbs       := verb ( ("and" | "," | "and then") verb )*  -- "grind and polish"
+    adjunct     := prep | particle | adverb | "first" | "there" | "respectively"
+                 | ("without" | "no") process                -- "without beveling"
+                 | path-particle machine                      -- "send it down the belt"
+                 | "to" clause                                -- "... to polish them"
+    subordinate := ("before" | "after" | "once" | "when" | "as soon as") ( gerund-clause
+                 | [phrases copula] participle | phrases copula "done" | phrases verb ...
+                 | phrases )                                 -- "polish W1 before W2"
+    gapped      := phrases adjunct* | prep adjunct*            -- "... and W2 on table 2"
+    repeat      := ("do the same" | "repeat this" | "likewise") ("for" | "with") phrases
 
-Connectives keep the written order ("and", "then", "after that", "finally", ","),
-except "before that" and "first" after an earlier clause, which put their clause before
-it; "A before B" keeps it and "A after B" reverses it.
+Connectives keep the written order ("and", "then", "after that", "finally", "meanwhile",
+","), except "before that" and "first" after an earlier clause, which put their clause
+before it; "A before B" keeps it and "A after B" reverses it. Remarks ask for nothing
+(`imr.planners.symbolic.remark_words`); their workpieces are what the next pronoun means.
 """
 
 from __future__ import annotations

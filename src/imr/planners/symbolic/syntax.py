@@ -74,7 +74,6 @@ class Clause:
     sentence: int
     topic: list[Phrase] | None = None
     topic_preps: list[Prep] = field(default_factory=list)
-    together: bool = False
     respectively: bool = False
     gapped: bool = False  # "... and W2 to the bin": the verbs of the clause before
     repeat: bool = False  # "do the same for V2": the clauses before, for `objects`

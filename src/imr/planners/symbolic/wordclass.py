@@ -52,7 +52,8 @@ _FUNCTION = (
     | frozenset(NUMBERS)
     | OTHERS
     | frozenset(
-        {"of", "or", "nor", "'s", "the_rest", "there", "here", "so", "first", "respectively"}
+        {"of", "or", "nor", "not", "'s", "the_rest", "there", "here", "so", "first"}
+        | {"respectively"}
     )
 )
 
