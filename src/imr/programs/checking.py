@@ -3,7 +3,7 @@ the sandbox) and compare what it did with what the plan promises."""
 
 from __future__ import annotations
 
-from imr.execution import execute
+from imr.execution import ExecutionResult, execute
 from imr.graph.schedule_graph import ScheduleGraph
 from imr.plan.effects import plan_effects
 from imr.plan.models import TaskPlan
@@ -11,11 +11,20 @@ from imr.programs.llm_generator import Checker
 from imr.scene.models import Scene
 
 
-def simulation_checker(scene: Scene, plan: TaskPlan, f: ScheduleGraph) -> Checker:
+def simulation_checker(
+    scene: Scene,
+    plan: TaskPlan,
+    f: ScheduleGraph,
+    results: dict[str, ExecutionResult] | None = None,
+) -> Checker:
+    """`results`, when given, keeps each run by program source, so that the accepted
+    program's run can be reused instead of run again."""
     promised = set(plan_effects(scene, plan))
 
     def check(source: str) -> str | None:
         result = execute(scene, f, source)
+        if results is not None:
+            results[source] = result
         if result.error is not None:
             return f"Running it in the simulator failed: {result.error.sentence()}"
         missing = sorted(promised - set(result.status))

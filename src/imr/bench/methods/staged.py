@@ -38,10 +38,10 @@ from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.jsonio import problems_from_validation
 from imr.llm import LLM, Message, ParseError, extract_json
 from imr.llm.prompts import render_prompt
-from imr.plan.effects import plan_effects
 from imr.plan.models import Allocation, Operation, Precedence, TaskPlan
 from imr.plan.validate import check_plan
 from imr.process_tree import default_tree
+from imr.programs.checking import simulation_checker
 from imr.programs.examples import load_examples
 from imr.programs.generators import GenerationInputs, generate
 from imr.programs.llm_generator import PROMPTS as PROGRAM_PROMPTS
@@ -356,20 +356,7 @@ def _generate(
     run's result so that the accepted program need not run twice."""
     if generator not in ("llm", "llm-examples"):
         return generate(generator, GenerationInputs(scene, plan, f, None, llm, repair_rounds))[1]
-    promised = set(plan_effects(scene, plan))
-
-    def check(source: str) -> str | None:
-        result = results[source] = execute(scene, f, source)
-        if result.error is not None:
-            return f"Running it in the simulator failed: {result.error.sentence()}"
-        missing = sorted(promised - set(result.status))
-        if missing:
-            return (
-                "It ran, but did not do everything the plan asks: missing "
-                + "; ".join(missing)
-                + f" (it achieved: {'; '.join(result.status) or 'nothing'})."
-            )
-        return None
+    check = simulation_checker(scene, plan, f, results)
 
     with_tree = generator == "llm"
     report = generate_with_llm(
