@@ -91,6 +91,25 @@ def markdown_table(
     return "\n".join(lines) + "\n"
 
 
+def usage_table(records: Sequence[TaskRecord]) -> str:
+    """What each method cost per tier: LLM calls (and cache hits), tokens and wall time."""
+    lines = [
+        "| method | tier | tasks | LLM calls | cached | tokens | wall time (s) | s per task |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for method in dict.fromkeys(r.method for r in records):
+        for tier in TIERS:
+            rows = [r for r in records if r.method == method and r.tier == tier]
+            if rows:
+                wall = sum(r.wall_time for r in rows)
+                lines.append(
+                    f"| {method} | {tier} | {len(rows)} | {sum(r.llm_calls for r in rows)} | "
+                    f"{sum(r.llm_cached for r in rows)} | {sum(r.tokens for r in rows)} | "
+                    f"{wall:.0f} | {wall / len(rows):.1f} |"
+                )
+    return "\n".join(lines) + "\n"
+
+
 def sr_chart(records: Sequence[TaskRecord], path: Path) -> Path:
     import matplotlib
 

@@ -104,8 +104,9 @@ def run_one(
     dataset: Dataset,
     llm_config: LLMConfig | None,
     runs_dir: Path | None = None,
+    generator: str | None = None,
 ) -> TaskRecord:
-    method = get_method(method_name)
+    method = get_method(method_name, generator)
     began = time.perf_counter()
     llm = OpenAIBackend(llm_config) if method.uses_llm and llm_config is not None else None
     try:
@@ -137,17 +138,20 @@ def run_bench(
     jobs: int = 2,
     on_record: Callable[[TaskRecord], None] | None = None,
     runs_dir: Path | None = None,
+    generator: str | None = None,
 ) -> list[TaskRecord]:
     """Every method on every task, `jobs` at a time; records in (method, task) order. With
-    `runs_dir`, each task's run files and report go to runs_dir/<method>/<task>/."""
+    `runs_dir`, each task's run files and report go to runs_dir/<method>/<task>/;
+    `generator` overrides the program generator of imr's pipeline methods."""
     for name in methods:
-        if get_method(name).uses_llm and (llm_config is None or not llm_config.configured):
+        needs_model = get_method(name, generator).uses_llm
+        if needs_model and (llm_config is None or not llm_config.configured):
             raise ModelError(f"method {name!r} needs a model: pass --model or set IMR_LLM_MODEL")
     order = {(m, t.id): i for i, (m, t) in enumerate((m, t) for m in methods for t in tasks)}
     records: list[TaskRecord] = []
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         futures = [
-            pool.submit(run_one, m, t, dataset, llm_config, runs_dir)
+            pool.submit(run_one, m, t, dataset, llm_config, runs_dir, generator)
             for m in methods
             for t in tasks
         ]

@@ -7,6 +7,7 @@ from imr.cli import (  # noqa: F401 (registers the commands)
     bench_prompt,
     execution,
     inputs,
+    llm,
     program,
     report,
     run,

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
+from contextlib import AbstractContextManager, ExitStack
+from contextvars import ContextVar
 from typing import ParamSpec, TypeVar
 
 import typer
@@ -29,6 +31,27 @@ EXIT_INPUT, EXIT_NO_SCHEDULE, EXIT_INTERNAL = 1, 3, 4
 
 P = ParamSpec("P")
 R = TypeVar("R")
+T = TypeVar("T")
+
+_RESOURCES: ContextVar[ExitStack | None] = ContextVar("imr_cli_resources", default=None)
+
+
+def command_resource(manager: AbstractContextManager[T]) -> T:
+    """Enter `manager` for the rest of the running command (a local model's server, say);
+    it is left when the command ends, however it ends."""
+    stack = _RESOURCES.get()
+    if stack is None:
+        raise InternalError("command_resource() outside a @friendly command")
+    return stack.enter_context(manager)
+
+
+def _with_resources(command: Callable[P, R], *args: P.args, **kwargs: P.kwargs) -> R:
+    with ExitStack() as stack:
+        token = _RESOURCES.set(stack)
+        try:
+            return command(*args, **kwargs)
+        finally:
+            _RESOURCES.reset(token)
 
 
 def friendly(command: Callable[P, R]) -> Callable[P, R]:
@@ -37,7 +60,7 @@ def friendly(command: Callable[P, R]) -> Callable[P, R]:
     @functools.wraps(command)
     def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
         try:
-            return command(*args, **kwargs)
+            return _with_resources(command, *args, **kwargs)
         except InputError as exc:
             for line in exc.lines():
                 err.print(f"error: {line}", markup=False)

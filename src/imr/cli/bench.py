@@ -20,6 +20,7 @@ from imr.bench.report import (
     markdown_table,
     sr_chart,
     summarize,
+    usage_table,
 )
 from imr.bench.runner import TaskRecord, run_bench
 from imr.cli.app import app, err, friendly, out
@@ -70,6 +71,13 @@ def bench(
     cache: CacheOpt = None,
     offline: OfflineOpt = False,
     no_cache: NoCacheOpt = False,
+    generator: Annotated[
+        str | None,
+        typer.Option(
+            help="Program generator for imr's pipeline methods (imr, imr-cpsat): llm, tree...",
+            show_default=False,
+        ),
+    ] = None,
     ablations: Annotated[
         bool, typer.Option("--ablations", help=f"Run {', '.join(ABLATIONS)}: Table II.")
     ] = False,
@@ -99,7 +107,8 @@ def bench(
         progress = bar.add_task("benchmark", total=len(tasks) * len(methods))
         records = run_bench(dataset, methods, tasks, config if config.configured else None, jobs,
                             lambda r: bar.update(progress, advance=1, description=f"{r.method} {r.task}"),
-                            runs_dir=out_dir / "runs" if out_dir is not None else None)  # fmt: skip
+                            runs_dir=out_dir / "runs" if out_dir is not None else None,
+                            generator=generator)  # fmt: skip
     out.print(_summary_table(records))
     failed = [r for r in records if r.sr < 1]
     for r in failed[:20]:
@@ -107,13 +116,18 @@ def bench(
     if len(failed) > 20:
         out.print(f"  ... and {len(failed) - 20} more (see records.jsonl)")
     note = f"Our rows: model {config.model}." if config.configured else ""
+    if generator is not None:
+        note += f" Programs of imr's pipeline methods by the {generator} generator."
+    if config.configured:
+        out.print("\n" + usage_table(records), markup=False)
     if len(methods) > 1:  # Table I (or II with --ablations), the paper's figures beside ours
-        out.print("\n" + markdown_table(records, paper, note), markup=False)
+        out.print("\n" + markdown_table(records, paper, note.strip()), markup=False)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "records.jsonl").write_text("".join(r.model_dump_json() + "\n" for r in records))
         (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
-        (out_dir / "table.md").write_text(markdown_table(records, paper, note))
+        table = markdown_table(records, paper, note.strip())
+        (out_dir / "table.md").write_text(table + "\n" + usage_table(records))
         sr_chart(records, out_dir / "sr.png")
         build_bench_report(out_dir, paper, "II" if ablations else "I")
         files = "records.jsonl, summary.json, table.md, sr.png, report.html"

@@ -8,10 +8,17 @@ from typing import Annotated
 
 import typer
 
+from imr.cli.app import command_resource
 from imr.llm import LLMConfig, OpenAIBackend
+from imr.llm.local import LOCAL_MODEL, resolve_local
 
 ModelOpt = Annotated[
-    str | None, typer.Option("--model", help="Model name (or IMR_LLM_MODEL).", show_default=False)
+    str | None,
+    typer.Option(
+        "--model",
+        help="Model name (or IMR_LLM_MODEL); 'local' runs the bundled Gemma 3 270M here.",
+        show_default=False,
+    ),
 ]
 BaseUrlOpt = Annotated[
     str | None,
@@ -41,7 +48,10 @@ def llm_config(
     config = LLMConfig.from_env(
         model=model, base_url=base_url, cache=cache, offline=offline or None
     )
-    return replace(config, cache=None) if no_cache else config
+    config = replace(config, cache=None) if no_cache else config
+    if config.model == LOCAL_MODEL:  # llama.cpp's server, up until the command ends
+        config = command_resource(resolve_local(config))
+    return config
 
 
 def backend(

@@ -43,6 +43,12 @@ class Completion:
     prompt_tokens: int = 0
     completion_tokens: int = 0
     cached: bool = False
+    finish: str | None = None  # the server's finish_reason: "stop", "length", ...
+
+    @property
+    def truncated(self) -> bool:
+        """The answer stopped at the token limit, not because the model was done."""
+        return self.finish == "length"
 
 
 @dataclass
@@ -133,10 +139,12 @@ class OpenAIBackend:
     ) -> Completion:
         key_parts = {"model": self.model, "messages": list(messages), "schema": schema,
                      "temperature": self.config.temperature}  # fmt: skip
+        if self.config.max_tokens is not None:  # older cache entries stay valid without one
+            key_parts["max_tokens"] = self.config.max_tokens
         if self.cache is not None:
             hit = self.cache.get(key_parts)
             if hit is not None:
-                done = Completion(hit, cached=True)
+                done = Completion(hit[0], cached=True, finish=hit[1])
                 self.usage.add(stage, done)
                 return done
         if self.config.offline:
@@ -145,7 +153,7 @@ class OpenAIBackend:
             )
         done = self._structured(messages, schema) if schema else self._call(messages, None)
         if self.cache is not None:
-            self.cache.put(key_parts, done.text)
+            self.cache.put(key_parts, done.text, done.finish)
         self.usage.add(stage, done)
         return done
 
@@ -168,6 +176,8 @@ class OpenAIBackend:
             "messages": list(messages),
             "temperature": self.config.temperature,
         }
+        if self.config.max_tokens is not None:
+            request["max_tokens"] = self.config.max_tokens
         if schema is not None and mode != "json_schema":
             request["messages"] = _with_schema_prompt(messages, schema)
         if schema is not None and mode == "json_schema":
@@ -233,4 +243,5 @@ class OpenAIBackend:
             text,
             prompt_tokens=usage.prompt_tokens if usage else 0,
             completion_tokens=usage.completion_tokens if usage else 0,
+            finish=getattr(choice, "finish_reason", None),
         )

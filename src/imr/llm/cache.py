@@ -22,19 +22,24 @@ class ResponseCache:
         self.path = path
         with self._connect() as db:
             db.execute("CREATE TABLE IF NOT EXISTS answers (key TEXT PRIMARY KEY, text TEXT)")
+            columns = {row[1] for row in db.execute("PRAGMA table_info(answers)")}
+            if "finish" not in columns:  # caches written before finish reasons were kept
+                db.execute("ALTER TABLE answers ADD COLUMN finish TEXT")
 
     def _connect(self) -> sqlite3.Connection:
         return sqlite3.connect(self.path, timeout=30)
 
-    def get(self, parts: dict[str, Any]) -> str | None:
+    def get(self, parts: dict[str, Any]) -> tuple[str, str | None] | None:
+        """(text, finish reason) of the cached answer, or None."""
         with self._connect() as db:
             row = db.execute(
-                "SELECT text FROM answers WHERE key = ?", (cache_key(parts),)
+                "SELECT text, finish FROM answers WHERE key = ?", (cache_key(parts),)
             ).fetchone()
-        return None if row is None else str(row[0])
+        return None if row is None else (str(row[0]), None if row[1] is None else str(row[1]))
 
-    def put(self, parts: dict[str, Any], text: str) -> None:
+    def put(self, parts: dict[str, Any], text: str, finish: str | None = None) -> None:
         with self._connect() as db:
             db.execute(
-                "INSERT OR REPLACE INTO answers (key, text) VALUES (?, ?)", (cache_key(parts), text)
+                "INSERT OR REPLACE INTO answers (key, text, finish) VALUES (?, ?, ?)",
+                (cache_key(parts), text, finish),
             )

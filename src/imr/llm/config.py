@@ -1,6 +1,7 @@
 """An LLM endpoint is configuration, not a class: a model name, a base URL and a key.
 
-Flags win over the environment: `IMR_LLM_MODEL`, `OPENAI_BASE_URL`, `OPENAI_API_KEY`.
+Flags win over the environment: `IMR_LLM_MODEL`, `OPENAI_BASE_URL`, `OPENAI_API_KEY`,
+`IMR_LLM_MAX_TOKENS`.
 Any OpenAI-compatible server works by URL: OpenAI, vLLM, Ollama, llama.cpp, LM Studio.
 """
 
@@ -10,6 +11,8 @@ import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from imr.errors import UserError
+
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
 
 
@@ -18,6 +21,15 @@ def default_cache_path() -> Path:
         return Path(os.environ["IMR_LLM_CACHE"])
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "imr" / "llm.sqlite"
+
+
+def _int_env(name: str) -> int | None:
+    value = os.environ.get(name, "").strip()
+    if not value:
+        return None
+    if not value.isdigit() or int(value) < 1:
+        raise UserError(f"{name}={value!r}: expected a whole number of tokens, at least 1")
+    return int(value)
 
 
 LOCAL_PLACEHOLDER_KEY = "not-needed"  # local servers accept any key
@@ -34,6 +46,7 @@ class LLMConfig:
     backoff: float = 1.0  # first wait in seconds, doubled each retry
     cache: Path | None = None  # SQLite response cache; None disables it
     offline: bool = False  # answer only from the cache
+    max_tokens: int | None = None  # generation cap per answer; None: the server's own
 
     @classmethod
     def from_env(cls, **flags: object) -> LLMConfig:
@@ -44,6 +57,7 @@ class LLMConfig:
             base_url=os.environ.get("OPENAI_BASE_URL") or None,
             api_key=os.environ.get("OPENAI_API_KEY") or None,
             cache=default_cache_path(),
+            max_tokens=_int_env("IMR_LLM_MAX_TOKENS"),
         )
         given = {k: v for k, v in flags.items() if v is not None}
         return replace(env, **given)  # type: ignore[arg-type]

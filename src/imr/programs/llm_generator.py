@@ -110,6 +110,14 @@ def _problem(answer: str, check: Checker) -> tuple[str | None, str | None, Progr
     return check(source), source, program
 
 
+def _cut_off(tokens: int) -> str:
+    return (
+        f"The answer stopped at the length limit ({tokens} tokens) before the program was "
+        "complete. Write it again, shorter: no comments, one execution function per kind "
+        "of operation."
+    )
+
+
 def generate_with_llm(
     llm: LLM,
     scene: Scene,
@@ -126,8 +134,13 @@ def generate_with_llm(
     messages = first_messages(scene, plan, allocation, tree, examples)
     attempts: list[Attempt] = []
     for _ in range(repair_rounds + 1):
-        answer = llm.complete(messages, stage="program").text
-        problem, source, program = _problem(answer, check)
+        done = llm.complete(messages, stage="program")
+        answer = done.text
+        problem: str | None
+        if done.truncated:  # a cut-off program: its syntax error would mislead the model
+            problem, source, program = _cut_off(done.completion_tokens), None, None
+        else:
+            problem, source, program = _problem(answer, check)
         attempts.append(Attempt(answer, problem))
         if problem is None and program is not None:
             return GenerationReport(True, program, source, tuple(attempts))

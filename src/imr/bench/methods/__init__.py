@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 from imr.bench.methods.base import BenchMethod, MethodRun
 from imr.bench.methods.imr_dependency import ImrDependency
@@ -12,9 +13,10 @@ from imr.bench.methods.lamma_o import LAMMA_O
 from imr.bench.methods.lamma_s import LAMMA_S
 from imr.bench.methods.lip_o import LipO
 from imr.bench.methods.oracle import OracleMethod
-from imr.bench.methods.pipelines import IMR, IMR_CPSAT, SYMBOLIC
+from imr.bench.methods.pipelines import IMR, IMR_CPSAT, SYMBOLIC, PipelineMethod
 from imr.bench.methods.smart_llm import SmartLLM
 from imr.errors import UnknownNameError
+from imr.programs.generators import GENERATORS
 
 METHODS: dict[str, Callable[[], BenchMethod]] = {
     "imr": lambda: IMR,
@@ -31,10 +33,18 @@ METHODS: dict[str, Callable[[], BenchMethod]] = {
 }
 
 
-def get_method(name: str) -> BenchMethod:
+def get_method(name: str, generator: str | None = None) -> BenchMethod:
+    """The method by name; `generator` swaps the program generator of imr's own pipeline
+    methods (imr, imr-cpsat, symbolic), e.g. `tree` where LLM programs take too long."""
     if name not in METHODS:
         raise UnknownNameError("benchmark method", name, METHODS)
-    return METHODS[name]()
+    method = METHODS[name]()
+    if generator is not None and isinstance(method, PipelineMethod):
+        if generator not in GENERATORS:
+            raise UnknownNameError("program generator", generator, GENERATORS)
+        uses_llm = method.planner != "symbolic" or generator != "tree"
+        return replace(method, generator=generator, uses_llm=uses_llm)
+    return method
 
 
 __all__ = ["METHODS", "BenchMethod", "MethodRun", "get_method"]

@@ -1,0 +1,251 @@
+"""A real local model, end to end: llama.cpp's OpenAI-compatible server with the bundled
+Gemma 3 270M, driven through the ordinary backend.
+
+A 270M model mostly plans wrongly. These tests do not ask it to be right: they assert that
+every answer it gives is parsed or rejected with a reason, that nothing invalid reaches
+the scheduler or the simulator, that the cache replays a run without a request, and that
+`imr run` ends in a clear report. The tests marked `local_llm` need the `local` extra
+(the README's test command installs it); `pytest -m "not local_llm"` leaves them out.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import openai
+import pytest
+from typer.testing import CliRunner
+
+from imr.cli import app
+from imr.errors import ModelError
+from imr.examples import example_file
+from imr.llm import Completion, LLMConfig, Message, OpenAIBackend, Usage
+from imr.llm import backend as backend_module
+from imr.llm.local import (
+    BUNDLED_ALIAS,
+    LOCAL_MAX_TOKENS,
+    LocalModelError,
+    LocalServer,
+    free_port,
+    resolve_local,
+    served_models,
+    start_local_server,
+)
+from imr.pipeline import RunOptions, run
+from imr.plan.validate import check_plan
+from imr.planners.imr import ImrPlanner, _read
+from imr.scene import load_scene
+
+local_llm = pytest.mark.local_llm
+#: Short answers keep each call to seconds; a cut-off answer is one more mistake to reject.
+TEST_MAX_TOKENS = 256
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[LocalServer]:
+    started = start_local_server(port=free_port())
+    yield started
+    started.stop()
+
+
+@pytest.fixture(autouse=True)
+def fresh_mode_memory(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(backend_module, "_MODE_MEMORY", {})
+
+
+def polishing() -> tuple[Any, str]:
+    scene = load_scene(example_file("polishing", "scene.json"))
+    return scene, example_file("polishing", "instruction.txt").read_text().strip()
+
+
+@dataclass
+class Recording:
+    """The real backend, with every request's messages and every answer kept."""
+
+    inner: OpenAIBackend
+    requests: list[list[Message]] = field(default_factory=list)
+    answers: list[str] = field(default_factory=list)
+    usage: Usage = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.usage = self.inner.usage
+
+    def complete(
+        self, messages: Sequence[Message], *, schema: dict[str, Any] | None = None,
+        stage: str = "llm",
+    ) -> Completion:  # fmt: skip
+        self.requests.append(list(messages))
+        done = self.inner.complete(messages, schema=schema, stage=stage)
+        self.answers.append(done.text)
+        return done
+
+
+def backend(server: LocalServer, cache: Path | None = None) -> OpenAIBackend:
+    return OpenAIBackend(server.config(LLMConfig(cache=cache, max_tokens=TEST_MAX_TOKENS)))
+
+
+# -- without a server --------------------------------------------------------------------
+
+
+def test_a_model_other_than_local_passes_through() -> None:
+    config = LLMConfig(model="gpt-4o", base_url="http://127.0.0.1:9/v1")
+    with resolve_local(config) as resolved:
+        assert resolved == config
+
+
+def test_offline_local_needs_no_server_and_uses_the_bundled_alias(tmp_path: Path) -> None:
+    with resolve_local(LLMConfig(model="local", offline=True, cache=tmp_path / "c")) as c:
+        assert c.model == BUNDLED_ALIAS
+        assert c.max_tokens == LOCAL_MAX_TOKENS
+        assert c.base_url is not None and c.base_url.startswith("http://127.0.0.1:")
+
+
+def test_a_missing_gguf_file_is_a_clear_error(tmp_path: Path) -> None:
+    with pytest.raises(LocalModelError, match="no such GGUF file"):
+        start_local_server(tmp_path / "nope.gguf")
+
+
+def test_nothing_listening_is_no_models() -> None:
+    assert served_models(f"http://127.0.0.1:{free_port()}/v1", timeout=0.5) is None
+
+
+def test_max_tokens_from_the_environment_must_be_a_count(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("IMR_LLM_MAX_TOKENS", "300")
+    assert LLMConfig.from_env().max_tokens == 300
+    monkeypatch.setenv("IMR_LLM_MAX_TOKENS", "lots")
+    with pytest.raises(Exception, match="IMR_LLM_MAX_TOKENS"):
+        LLMConfig.from_env()
+
+
+# -- with llama.cpp's server and the bundled model ---------------------------------------
+
+
+@local_llm
+def test_structured_output_falls_back_to_json_object_and_remembers_it(
+    server: LocalServer,
+) -> None:
+    schema = {
+        "type": "object",
+        "properties": {"robot": {"type": "string"}, "steps": {"type": "integer"}},
+        "required": ["robot", "steps"],
+    }
+    llm = backend(server)
+    messages = [{"role": "user", "content": "Name a robot and a number of steps, as JSON."}]
+    answer = json.loads(llm.complete(messages, schema=schema).text)
+    assert isinstance(answer["robot"], str) and isinstance(answer["steps"], int)
+    # llama.cpp refuses json_schema with HTTP 500 and accepts json_object with a schema
+    assert backend_module._MODE_MEMORY[(server.base_url, server.alias)] == 1
+    assert llm.usage.calls == {"llm": 1} and llm.usage.completion_tokens["llm"] > 0
+
+
+@local_llm
+def test_every_planner_answer_is_a_valid_plan_or_rejected_with_reasons(
+    server: LocalServer,
+) -> None:
+    scene, instruction = polishing()
+    llm = Recording(backend(server))
+    try:
+        result = ImrPlanner(llm).plan(scene, instruction)
+    except ModelError as exc:
+        assert "still invalid after 2 repair round(s)" in str(exc)
+        assert len(llm.answers) == 3
+    else:
+        assert check_plan(scene, result.plan) == []
+        assert len(llm.answers) == result.attempts
+    for i, answer in enumerate(llm.answers):
+        plan, problems = _read(answer, scene)
+        assert (plan is None) == bool(problems), answer
+        assert all(isinstance(p, str) and p for p in problems)
+        if plan is None and i + 1 < len(llm.requests):  # the problems went back to the model
+            repair = llm.requests[i + 1][-1]["content"]
+            assert problems[0] in repair
+
+
+@local_llm
+def test_no_invalid_plan_or_program_reaches_the_scheduler_or_the_simulator(
+    server: LocalServer,
+) -> None:
+    scene, instruction = polishing()
+    result = run(scene, instruction, RunOptions(planner="imr", generator="llm",
+                                                llm=backend(server)))  # fmt: skip
+    if result.planned is None:
+        assert result.failed_stage == "plan" and result.graph is None
+    else:
+        assert check_plan(scene, result.planned.plan) == []
+    if result.failed_stage == "program":  # the checker rejected every program it wrote
+        assert result.execution is None and "round" in str(result.error)
+    if result.execution is not None:  # only a program that passed the simulation check
+        assert result.execution.executable and not result.missed
+    assert result.error is not None or result.ok
+    assert result.summary()["llm_usage"]["plan"]["calls"] >= 1
+
+
+@local_llm
+def test_imr_run_with_the_local_model_ends_in_a_report_and_replays_from_the_cache(
+    tmp_path: Path,
+) -> None:
+    args = ["run", "--example", "polishing", "--planner", "imr", "--generator", "llm",
+            "--model", "local", "--cache", str(tmp_path / "cache.sqlite")]  # fmt: skip
+    env = {"IMR_LLM_MAX_TOKENS": str(TEST_MAX_TOKENS)}
+    first = CliRunner().invoke(app, [*args, "--out", str(tmp_path / "first")], env=env)
+    assert first.exit_code in (0, 1, 3), first.output  # done, bad answer, no schedule
+    assert "Traceback" not in first.output
+    assert first.exception is None or isinstance(first.exception, SystemExit)
+    assert first.exit_code == 0 or "\nerror: " in "\n" + first.output
+    summary = json.loads((tmp_path / "first" / "summary.json").read_text())
+    assert (tmp_path / "first" / "report.html").is_file()
+    made = summary["llm_usage"]["plan"]["calls"]
+    assert made >= 1 and summary["llm_usage"]["plan"]["cached"] == 0
+    # --offline: no server is started and any request it had to make would fail the run
+    again = CliRunner().invoke(app, [*args, "--offline", "--out", str(tmp_path / "again")], env=env)
+    assert again.exit_code == first.exit_code, again.output
+    replay = json.loads((tmp_path / "again" / "summary.json").read_text())
+    assert replay["llm_usage"]["plan"] == {**summary["llm_usage"]["plan"], "calls": 0,
+                                           "cached": made}  # fmt: skip
+    assert replay["error"] == summary["error"] and replay["reached"] == summary["reached"]
+
+
+@local_llm
+def test_serve_local_prints_the_endpoint_answers_and_stops_on_ctrl_c() -> None:
+    port = free_port()
+    command = [sys.executable, "-c", "from imr.cli import main; main()",
+               "llm", "serve-local", "--port", str(port)]  # fmt: skip
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True,
+                               env={**os.environ, "COLUMNS": "200"})  # fmt: skip
+    assert process.stdout is not None
+    lines: list[str] = []
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and not any("OPENAI_BASE_URL" in x for x in lines):
+        line = process.stdout.readline()
+        if not line:
+            break
+        lines.append(line.strip())
+    url = f"http://127.0.0.1:{port}/v1"
+    assert f"export OPENAI_BASE_URL={url}" in lines, lines
+    client = openai.OpenAI(base_url=url, api_key="not-needed")
+    assert BUNDLED_ALIAS in [m.id for m in client.models.list().data]
+    process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=30) == 0
+    assert served_models(url, timeout=0.5) is None
+
+
+@local_llm
+def test_a_wrong_port_for_a_running_server_is_refused(server: LocalServer) -> None:
+    with pytest.raises(LocalModelError, match="already in use"):
+        start_local_server(port=server.port)
+
+
+@local_llm
+def test_the_server_answers_the_openai_client_in_plain_text(server: LocalServer) -> None:
+    llm = OpenAIBackend(replace(server.config(LLMConfig()), max_tokens=16, cache=None))
+    done = llm.complete([{"role": "user", "content": "Say hello."}])
+    assert done.text.strip() and 0 < done.completion_tokens <= 16
