@@ -26,6 +26,7 @@ class Reply:
     delay: float = 0.0
     prompt_tokens: int = 11
     completion_tokens: int = 7
+    finish: str = "stop"  # "length": cut off at max_tokens
 
 
 Script = Reply | str | Callable[[dict[str, Any]], "Reply | str"]
@@ -93,7 +94,7 @@ def _handler(llm: ScriptedLLM) -> type[BaseHTTPRequestHandler]:
                         {
                             "index": 0,
                             "message": {"role": "assistant", "content": reply.content},
-                            "finish_reason": "stop",
+                            "finish_reason": reply.finish,
                         }
                     ],
                     "usage": {

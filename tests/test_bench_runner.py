@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from imr.bench.dataset import Dataset, load_dataset
 from imr.bench.methods import get_method
 from imr.bench.methods.base import MethodRun
-from imr.bench.report import PAPER_TABLE_I, markdown_table, sr_chart
+from imr.bench.report import PAPER_TABLE_I, markdown_table, sr_chart, usage_table
 from imr.bench.runner import run_bench, score
 from imr.cli import app
 from imr.execution import execute
@@ -144,3 +144,26 @@ def test_the_cli_lists_shows_and_runs(tmp_path: Path, monkeypatch: pytest.Monkey
         and (tmp_path / "table.md").exists()
         and (tmp_path / "sr.png").exists()
     )
+
+
+def test_generator_swaps_the_programs_of_imrs_pipeline_methods_only() -> None:
+    from imr.bench.methods.pipelines import PipelineMethod
+    from imr.errors import UnknownNameError
+
+    imr = get_method("imr", "tree")
+    assert isinstance(imr, PipelineMethod) and imr.generator == "tree" and imr.uses_llm
+    symbolic = get_method("symbolic", "llm")
+    assert isinstance(symbolic, PipelineMethod) and symbolic.uses_llm  # now it needs a model
+    assert get_method("oracle", "tree").name == "oracle"
+    with pytest.raises(UnknownNameError, match="tree"):
+        get_method("imr", "trees")
+
+
+def test_the_usage_table_sums_calls_tokens_and_time_per_tier(mini: Dataset) -> None:
+    [record] = run_bench(mini, ["oracle"], [mini.task("mini-01")], None)
+    first = {"llm_calls": 3, "llm_cached": 1, "tokens": 900, "wall_time": 10.0}
+    second = {"llm_calls": 2, "tokens": 100, "wall_time": 20.0}
+    rows = [record.model_copy(update=first), record.model_copy(update=second)]
+    table = usage_table(rows).splitlines()
+    assert table[0].startswith("| method | tier | tasks | LLM calls | cached | tokens |")
+    assert table[2] == f"| oracle | {record.tier} | 2 | 5 | 1 | 1000 | 30 | 15.0 |"

@@ -22,7 +22,7 @@ from imr.programs.examples import ProgramExample
 from imr.programs.llm_generator import generate_with_llm
 from imr.scene import Scene, load_scene
 from imr.solvers import solve
-from tests.llm_server import ScriptedLLM
+from tests.llm_server import Reply, ScriptedLLM
 
 MOUNTED = "    image = control_device(robot, 'mounted_camera', 'on', machine_1)\n"
 HANDHELD = (
@@ -215,3 +215,22 @@ def test_without_the_tree_the_prompt_carries_the_examples(
     assert len(examples) >= 5
     assert all(e.instruction in prompt for e in examples)
     assert "process tree" not in prompt.lower()
+
+
+def test_a_cut_off_program_is_sent_back_as_too_long(
+    llm_server: ScriptedLLM, cell: tuple[Scene, TaskPlan, ScheduleGraph]
+) -> None:
+    scene, plan, f = cell
+    good = correct_program(cell)
+    llm_server.add(
+        Reply(f"```python\n{good[:200]}", completion_tokens=50, finish="length"),
+        f"```python\n{good}```",
+    )
+    report = generate_with_llm(
+        llm(llm_server), scene, plan, f.schedule.allocation, simulation_checker(scene, plan, f),
+        tree=default_tree(),
+    )  # fmt: skip
+    assert report.ok and len(report.attempts) == 2
+    problem = report.attempts[0].problem or ""
+    assert "stopped at the length limit before" in problem and "SyntaxError" not in problem
+    assert problem in llm_server.chat_requests[1]["messages"][-1]["content"]

@@ -17,16 +17,19 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import openai
 import pytest
+import typer
 from typer.testing import CliRunner
 
 from imr.cli import app
-from imr.errors import ModelError
+from imr.cli.app import command_resource, friendly
+from imr.errors import InternalError, ModelError
 from imr.examples import example_file
 from imr.llm import Completion, LLMConfig, Message, OpenAIBackend, Usage
 from imr.llm import backend as backend_module
@@ -124,6 +127,34 @@ def test_max_tokens_from_the_environment_must_be_a_count(monkeypatch: pytest.Mon
     monkeypatch.setenv("IMR_LLM_MAX_TOKENS", "lots")
     with pytest.raises(Exception, match="IMR_LLM_MAX_TOKENS"):
         LLMConfig.from_env()
+
+
+def test_serve_local_with_a_missing_model_is_one_line(tmp_path: Path) -> None:
+    result = CliRunner().invoke(app, ["llm", "serve-local", "--model", str(tmp_path / "x.gguf")])
+    assert result.exit_code == 1
+    assert result.stderr.strip() == f"error: {tmp_path / 'x.gguf'}: no such GGUF file"
+
+
+def test_a_command_resource_is_left_when_the_command_ends_even_on_an_error() -> None:
+    left: list[str] = []
+
+    @contextmanager
+    def resource() -> Iterator[str]:
+        try:
+            yield "server"
+        finally:
+            left.append("left")
+
+    @friendly
+    def command() -> None:
+        assert command_resource(resource()) == "server" and not left
+        raise ModelError("the model misbehaved")
+
+    with pytest.raises(typer.Exit):
+        command()
+    assert left == ["left"]
+    with pytest.raises(InternalError, match="outside a @friendly command"):
+        command_resource(resource())
 
 
 # -- with llama.cpp's server and the bundled model ---------------------------------------

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -112,3 +113,22 @@ def test_auto_uses_imr_with_a_model_and_needs_one_for_imr(llm_server: ScriptedLL
     assert get_planner("auto", llm).name == "imr"
     with pytest.raises(ModelError, match="needs a model"):
         get_planner("imr", None)
+
+
+def test_a_cut_off_answer_goes_back_as_too_long_not_as_parse_errors(
+    llm_server: ScriptedLLM, tmp_path: Path
+) -> None:
+    fragment = answer(PLAN)[:300]  # what a model stopped at max_tokens leaves
+    llm_server.add(Reply(fragment, completion_tokens=64, finish="length"), answer(PLAN))
+    config = LLMConfig(model="scripted", base_url=llm_server.url, backoff=0.01,
+                       cache=tmp_path / "c.sqlite", max_tokens=64)  # fmt: skip
+    result = ImrPlanner(OpenAIBackend(config)).plan(SCENE, INSTRUCTION)
+    assert result.attempts == 2
+    first, second = llm_server.chat_requests
+    assert first["max_tokens"] == 64
+    repair = second["messages"][-1]["content"]
+    assert "stopped at the length limit before" in repair and "shorter" in repair
+    assert "required field" not in repair
+    # the cache keeps the finish reason: the replay sends the same repair, from the cache
+    replay = ImrPlanner(OpenAIBackend(replace(config, offline=True))).plan(SCENE, INSTRUCTION)
+    assert replay.plan == result.plan and replay.attempts == 2

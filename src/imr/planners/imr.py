@@ -14,7 +14,7 @@ from pydantic import Field, ValidationError
 
 from imr.errors import ModelError
 from imr.jsonio import problems_from_validation
-from imr.llm import LLM, Completion, Message, ParseError, extract_json
+from imr.llm import LLM, Message, ParseError, extract_json
 from imr.llm.prompts import render_prompt
 from imr.plan.models import TaskPlan
 from imr.plan.validate import check_plan
@@ -72,7 +72,7 @@ class ImrPlanner:
         for attempt in range(1, self.repair_rounds + 2):
             done = self.llm.complete(messages, schema=_schema(), stage="plan")
             answer = done.text
-            plan, problems = (None, [cut_off(done)]) if done.truncated else _read(answer, scene)
+            plan, problems = (None, [CUT_OFF]) if done.truncated else _read(answer, scene)
             if plan is not None:
                 return PlanResult(self.name, plan, attempts=attempt)
             listed = "\n".join(f"- {p}" for p in problems)
@@ -90,14 +90,12 @@ class ImrPlanner:
         )
 
 
-def cut_off(done: Completion) -> str:
-    """The problem sent back for an answer that hit the token limit: whatever JSON it holds
-    is a fragment, and its errors would mislead the model."""
-    return (
-        f"The answer stopped at the length limit ({done.completion_tokens} tokens) before it "
-        "was complete. Answer again, shorter: brief reasoning, and only the operations the "
-        "instruction asks for."
-    )
+#: Sent back for an answer that hit the token limit: whatever JSON it holds is a fragment,
+#: and its errors would mislead the model.
+CUT_OFF = (
+    "The answer stopped at the length limit before it was complete. Answer again, shorter: "
+    "brief reasoning, and only the operations the instruction asks for."
+)
 
 
 def _read(answer: str, scene: Scene) -> tuple[TaskPlan | None, list[str]]:

@@ -110,12 +110,10 @@ def _problem(answer: str, check: Checker) -> tuple[str | None, str | None, Progr
     return check(source), source, program
 
 
-def _cut_off(tokens: int) -> str:
-    return (
-        f"The answer stopped at the length limit ({tokens} tokens) before the program was "
-        "complete. Write it again, shorter: no comments, one execution function per kind "
-        "of operation."
-    )
+CUT_OFF = (
+    "The answer stopped at the length limit before the program was complete. Write it "
+    "again, shorter: no comments, one execution function per kind of operation."
+)
 
 
 def generate_with_llm(
@@ -138,7 +136,7 @@ def generate_with_llm(
         answer = done.text
         problem: str | None
         if done.truncated:  # a cut-off program: its syntax error would mislead the model
-            problem, source, program = _cut_off(done.completion_tokens), None, None
+            problem, source, program = CUT_OFF, None, None
         else:
             problem, source, program = _problem(answer, check)
         attempts.append(Attempt(answer, problem))
