@@ -27,10 +27,13 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
+from imr import pipeline
 from imr.cli import app
 from imr.cli.app import command_resource, friendly
 from imr.errors import InternalError, ModelError
 from imr.examples import example_file
+from imr.execution import execute as real_execute
+from imr.graph import build_graph as real_graph
 from imr.llm import Completion, LLMConfig, Message, OpenAIBackend, Usage
 from imr.llm import backend as backend_module
 from imr.llm.local import (
@@ -46,7 +49,10 @@ from imr.llm.local import (
 from imr.pipeline import RunOptions, run
 from imr.plan.validate import check_plan
 from imr.planners.imr import ImrPlanner, _read
+from imr.programs.render import parse_program
+from imr.sandbox.static import check_program
 from imr.scene import load_scene
+from imr.skills import SKILLS
 
 local_llm = pytest.mark.local_llm
 #: Short answers keep each call to seconds; a cut-off answer is one more mistake to reject.
@@ -58,6 +64,13 @@ def server() -> Iterator[LocalServer]:
     started = start_local_server(port=free_port())
     yield started
     started.stop()
+
+
+@pytest.fixture(scope="module")
+def shared_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The planner's answers, kept for the pipeline test (the same prompt): one model call
+    fewer per round for the suite, and the pipeline still sees only real answers."""
+    return tmp_path_factory.mktemp("local-llm") / "cache.sqlite"
 
 
 @pytest.fixture(autouse=True)
@@ -180,10 +193,10 @@ def test_structured_output_falls_back_to_json_object_and_remembers_it(
 
 @local_llm
 def test_every_planner_answer_is_a_valid_plan_or_rejected_with_reasons(
-    server: LocalServer,
+    server: LocalServer, shared_cache: Path
 ) -> None:
     scene, instruction = polishing()
-    llm = Recording(backend(server))
+    llm = Recording(backend(server, shared_cache))
     try:
         result = ImrPlanner(llm).plan(scene, instruction)
     except ModelError as exc:
@@ -203,21 +216,41 @@ def test_every_planner_answer_is_a_valid_plan_or_rejected_with_reasons(
 
 @local_llm
 def test_no_invalid_plan_or_program_reaches_the_scheduler_or_the_simulator(
-    server: LocalServer,
+    server: LocalServer, shared_cache: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     scene, instruction = polishing()
-    result = run(scene, instruction, RunOptions(planner="imr", generator="llm",
-                                                llm=backend(server)))  # fmt: skip
+    graphs: list[Any] = []
+    executed: list[str] = []
+
+    def guarded_graph(scene_: Any, plan: Any) -> Any:  # the scheduler's only way in
+        assert check_plan(scene_, plan) == []
+        graphs.append(plan)
+        return real_graph(scene_, plan)
+
+    def guarded_execute(scene_: Any, f: Any, source: str) -> Any:  # the simulator's
+        assert check_program(source, SKILLS) == []
+        parse_program(source)
+        executed.append(source)
+        return real_execute(scene_, f, source)
+
+    monkeypatch.setattr(pipeline, "build_graph", guarded_graph)
+    monkeypatch.setattr(pipeline, "execute", guarded_execute)
+    llm = backend(server, shared_cache)
+    result = run(scene, instruction, RunOptions(planner="imr", generator="llm", llm=llm))
+    assert len(graphs) == (result.planned is not None)
+    assert len(executed) == (result.execution is not None)
     if result.planned is None:
         assert result.failed_stage == "plan" and result.graph is None
     else:
         assert check_plan(scene, result.planned.plan) == []
     if result.failed_stage == "program":  # the checker rejected every program it wrote
-        assert result.execution is None and "round" in str(result.error)
+        assert result.execution is None
+        assert str(result.error).startswith("no acceptable program after")
     if result.execution is not None:  # only a program that passed the simulation check
         assert result.execution.executable and not result.missed
     assert result.error is not None or result.ok
-    assert result.summary()["llm_usage"]["plan"]["calls"] >= 1
+    plan_usage = result.summary()["llm_usage"]["plan"]
+    assert plan_usage["calls"] + plan_usage["cached"] >= 1
 
 
 @local_llm
