@@ -303,6 +303,15 @@ def test_serve_local_prints_the_endpoint_answers_and_stops_on_ctrl_c() -> None:
 
 
 @local_llm
+def test_a_file_that_is_not_a_model_ends_the_server_with_its_reason(tmp_path: Path) -> None:
+    bad = tmp_path / "notes.gguf"
+    bad.write_bytes(b"these are not weights" * 100)
+    with pytest.raises(LocalModelError, match="exited with code") as caught:
+        start_local_server(bad, port=free_port(), ready_timeout=60)
+    assert "notes.gguf" in str(caught.value) or "gguf" in str(caught.value).lower()
+
+
+@local_llm
 def test_a_wrong_port_for_a_running_server_is_refused(server: LocalServer) -> None:
     with pytest.raises(LocalModelError, match="already in use"):
         start_local_server(port=server.port)

@@ -73,8 +73,9 @@ def free_port() -> int:
 
 def served_models(base_url: str, timeout: float = 2.0) -> list[str] | None:
     """The model ids an OpenAI-compatible server lists, or None when nothing answers."""
+    direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))  # loopback only
     try:
-        with urllib.request.urlopen(f"{base_url}/models", timeout=timeout) as answer:
+        with direct.open(f"{base_url}/models", timeout=timeout) as answer:
             data = json.load(answer)
     except (OSError, urllib.error.URLError, ValueError):
         return None
@@ -111,14 +112,17 @@ class LocalServer:
         return "\n".join(self.log.read_text(errors="replace").splitlines()[-lines:])
 
     def stop(self) -> None:
-        if self.process is None or self.process.poll() is not None:
-            return
-        self.process.terminate()
-        try:
-            self.process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
+        """End the server (killed if an answer in progress holds it past 10 s) and remove
+        its log."""
+        if self.process is not None and self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        if self.log is not None:
+            self.log.unlink(missing_ok=True)
 
 
 def _command(model: Path, port: int, alias: str, context: int, threads: int) -> list[str]:
@@ -173,9 +177,11 @@ def _wait_ready(server: LocalServer, timeout: float) -> None:
     assert server.process is not None
     while time.monotonic() < deadline:
         if server.process.poll() is not None:
+            tail = server.log_tail()
+            server.stop()
             raise LocalModelError(
                 f"llama.cpp's server exited with code {server.process.returncode} before it "
-                f"answered; its last lines:\n{server.log_tail()}"
+                f"answered; its last lines:\n{tail}"
             )
         if served_models(server.base_url, timeout=1.0) is not None:
             return
