@@ -308,7 +308,9 @@ def test_a_file_that_is_not_a_model_ends_the_server_with_its_reason(tmp_path: Pa
     bad.write_bytes(b"these are not weights" * 100)
     with pytest.raises(LocalModelError, match="exited with code") as caught:
         start_local_server(bad, port=free_port(), ready_timeout=60)
-    assert "notes.gguf" in str(caught.value) or "gguf" in str(caught.value).lower()
+    message = str(caught.value)
+    assert "Failed to load model from file" in message and "notes.gguf" in message
+    assert "\n" not in message  # one line, not the server's traceback
 
 
 @local_llm

@@ -40,6 +40,6 @@ def serve_local_command(
         server.stop()
         out.print("stopped.")
         return
-    raise LocalModelError(
-        f"the server exited with code {code}; its last lines:\n{server.log_tail()}"
-    )
+    words = server.last_words()
+    server.stop()
+    raise LocalModelError(f"the server exited with code {code}: {words}")

@@ -106,10 +106,12 @@ class LocalServer:
             timeout=max(base.timeout, LOCAL_TIMEOUT),
         )
 
-    def log_tail(self, lines: int = 8) -> str:
+    def last_words(self) -> str:
+        """The last line the server logged: its error, when it died."""
         if self.log is None or not self.log.exists():
-            return ""
-        return "\n".join(self.log.read_text(errors="replace").splitlines()[-lines:])
+            return "(no log)"
+        lines = [x.strip() for x in self.log.read_text(errors="replace").splitlines()]
+        return next((x for x in reversed(lines) if x), "(empty log)")
 
     def stop(self) -> None:
         """End the server (killed if an answer in progress holds it past 10 s) and remove
@@ -177,11 +179,11 @@ def _wait_ready(server: LocalServer, timeout: float) -> None:
     assert server.process is not None
     while time.monotonic() < deadline:
         if server.process.poll() is not None:
-            tail = server.log_tail()
+            words = server.last_words()
             server.stop()
             raise LocalModelError(
                 f"llama.cpp's server exited with code {server.process.returncode} before it "
-                f"answered; its last lines:\n{tail}"
+                f"answered: {words}"
             )
         if served_models(server.base_url, timeout=1.0) is not None:
             return
