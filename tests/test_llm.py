@@ -166,3 +166,19 @@ def test_python_is_found_in_fences_after_thinking() -> None:
     assert extract_python(text) == "x = 1\n"
     assert strip_thinking("<think>unterminated") == ""
     assert json.loads(json.dumps(extract_json("[1, 2]"))) == [1, 2]
+
+
+def test_a_cache_written_before_finish_reasons_still_answers(tmp_path: Path) -> None:
+    import sqlite3
+
+    from imr.llm.cache import ResponseCache, cache_key
+
+    path = tmp_path / "old.sqlite"
+    parts = {"model": "m", "messages": [{"role": "user", "content": "hi"}]}
+    with sqlite3.connect(path) as db:  # the table as the first release wrote it
+        db.execute("CREATE TABLE answers (key TEXT PRIMARY KEY, text TEXT)")
+        db.execute("INSERT INTO answers VALUES (?, ?)", (cache_key(parts), "old answer"))
+    cache = ResponseCache(path)
+    assert cache.get(parts) == ("old answer", None)
+    cache.put(parts, "cut", "length")
+    assert ResponseCache(path).get(parts) == ("cut", "length")
