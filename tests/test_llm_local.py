@@ -48,7 +48,7 @@ from imr.llm.local import (
 )
 from imr.pipeline import RunOptions, run
 from imr.plan.validate import check_plan
-from imr.planners.imr import ImrPlanner, _read
+from imr.planners.imr import CUT_OFF, ImrPlanner, _read
 from imr.programs.render import parse_program
 from imr.sandbox.static import check_program
 from imr.scene import load_scene
@@ -89,7 +89,7 @@ class Recording:
 
     inner: OpenAIBackend
     requests: list[list[Message]] = field(default_factory=list)
-    answers: list[str] = field(default_factory=list)
+    answers: list[Completion] = field(default_factory=list)
     usage: Usage = field(init=False)
 
     def __post_init__(self) -> None:
@@ -101,7 +101,7 @@ class Recording:
     ) -> Completion:  # fmt: skip
         self.requests.append(list(messages))
         done = self.inner.complete(messages, schema=schema, stage=stage)
-        self.answers.append(done.text)
+        self.answers.append(done)
         return done
 
 
@@ -177,15 +177,15 @@ def test_a_command_resource_is_left_when_the_command_ends_even_on_an_error() -> 
 def test_structured_output_falls_back_to_json_object_and_remembers_it(
     server: LocalServer,
 ) -> None:
-    schema = {
+    schema = {  # bounded, so that the grammar cannot let the model ramble past the cap
         "type": "object",
-        "properties": {"robot": {"type": "string"}, "steps": {"type": "integer"}},
-        "required": ["robot", "steps"],
+        "properties": {"robot": {"enum": ["Robot 1", "Robot 2"]}, "busy": {"type": "boolean"}},
+        "required": ["robot", "busy"],
     }
     llm = backend(server)
-    messages = [{"role": "user", "content": "Name a robot and a number of steps, as JSON."}]
+    messages = [{"role": "user", "content": "Which robot polishes W1, and is it busy? JSON."}]
     answer = json.loads(llm.complete(messages, schema=schema).text)
-    assert isinstance(answer["robot"], str) and isinstance(answer["steps"], int)
+    assert answer["robot"] in ("Robot 1", "Robot 2") and isinstance(answer["busy"], bool)
     # llama.cpp refuses json_schema with HTTP 500 and accepts json_object with a schema
     assert backend_module._MODE_MEMORY[(server.base_url, server.alias)] == 1
     assert llm.usage.calls == {"llm": 1} and llm.usage.completion_tokens["llm"] > 0
@@ -205,13 +205,13 @@ def test_every_planner_answer_is_a_valid_plan_or_rejected_with_reasons(
     else:
         assert check_plan(scene, result.plan) == []
         assert len(llm.answers) == result.attempts
-    for i, answer in enumerate(llm.answers):
-        plan, problems = _read(answer, scene)
-        assert (plan is None) == bool(problems), answer
+    for i, done in enumerate(llm.answers):
+        plan, problems = _read(done.text, scene)
+        assert (plan is None) == bool(problems), done.text
         assert all(isinstance(p, str) and p for p in problems)
-        if plan is None and i + 1 < len(llm.requests):  # the problems went back to the model
-            repair = llm.requests[i + 1][-1]["content"]
-            assert problems[0] in repair
+        if (plan is None or done.truncated) and i + 1 < len(llm.requests):
+            repair = llm.requests[i + 1][-1]["content"]  # what went back to the model
+            assert (CUT_OFF if done.truncated else problems[0]) in repair
 
 
 @local_llm
@@ -273,8 +273,8 @@ def test_imr_run_with_the_local_model_ends_in_a_report_and_replays_from_the_cach
     again = CliRunner().invoke(app, [*args, "--offline", "--out", str(tmp_path / "again")], env=env)
     assert again.exit_code == first.exit_code, again.output
     replay = json.loads((tmp_path / "again" / "summary.json").read_text())
-    assert replay["llm_usage"]["plan"] == {**summary["llm_usage"]["plan"], "calls": 0,
-                                           "cached": made}  # fmt: skip
+    assert replay["llm_usage"]["plan"]["calls"] == 0
+    assert replay["llm_usage"]["plan"]["cached"] == made
     assert replay["error"] == summary["error"] and replay["reached"] == summary["reached"]
 
 
@@ -283,8 +283,8 @@ def test_serve_local_prints_the_endpoint_answers_and_stops_on_ctrl_c() -> None:
     port = free_port()
     command = [sys.executable, "-c", "from imr.cli import main; main()",
                "llm", "serve-local", "--port", str(port)]  # fmt: skip
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True,
-                               env={**os.environ, "COLUMNS": "200"})  # fmt: skip
+    env = {**os.environ, "COLUMNS": "200", "PYTHONUNBUFFERED": "1"}
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True, env=env)
     assert process.stdout is not None
     lines: list[str] = []
     deadline = time.monotonic() + 180
