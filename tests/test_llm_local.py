@@ -320,7 +320,10 @@ def test_a_wrong_port_for_a_running_server_is_refused(server: LocalServer) -> No
 
 
 @local_llm
-def test_the_server_answers_the_openai_client_in_plain_text(server: LocalServer) -> None:
+def test_a_plain_text_answer_reports_its_usage_and_finish_reason(server: LocalServer) -> None:
     llm = OpenAIBackend(replace(server.config(LLMConfig()), max_tokens=16, cache=None))
     done = llm.complete([{"role": "user", "content": "Say hello."}])
-    assert done.text.strip() and 0 < done.completion_tokens <= 16
+    # the 270M model may well answer nothing at all (seen here): legal, and for the
+    # planner just one more answer to reject; the usage and finish reason still come back
+    assert done.prompt_tokens > 0 and done.completion_tokens <= 16
+    assert done.finish in ("stop", "length") and done.truncated == (done.finish == "length")
