@@ -115,18 +115,19 @@ def bench(
         out.print(f"  {r.method} {r.task}: {r.reason}", markup=False)
     if len(failed) > 20:
         out.print(f"  ... and {len(failed) - 20} more (see records.jsonl)")
-    note = f"Our rows: model {config.model}." if config.configured else ""
+    notes = [f"Our rows: model {config.model}."] if config.configured else []
     if generator is not None:
-        note += f" Programs of imr's pipeline methods by the {generator} generator."
+        notes.append(f"Programs of imr's pipeline methods by the {generator} generator.")
+    note = " ".join(notes)
     if config.configured:
         out.print("\n" + usage_table(records), markup=False)
     if len(methods) > 1:  # Table I (or II with --ablations), the paper's figures beside ours
-        out.print("\n" + markdown_table(records, paper, note.strip()), markup=False)
+        out.print("\n" + markdown_table(records, paper, note), markup=False)
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
         (out_dir / "records.jsonl").write_text("".join(r.model_dump_json() + "\n" for r in records))
         (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
-        table = markdown_table(records, paper, note.strip())
+        table = markdown_table(records, paper, note)
         (out_dir / "table.md").write_text(table + "\n" + usage_table(records))
         sr_chart(records, out_dir / "sr.png")
         build_bench_report(out_dir, paper, "II" if ablations else "I")

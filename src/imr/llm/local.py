@@ -210,10 +210,8 @@ def resolve_local(config: LLMConfig) -> Iterator[LLMConfig]:
         yield config
         return
     running = LocalServer(None, DEFAULT_PORT, BUNDLED_ALIAS, None)
-    if BUNDLED_ALIAS in (served_models(running.base_url, timeout=0.5) or []):
-        yield running.config(config)
-        return
-    if config.offline:  # answers come from the cache: no server is needed
+    # offline, the answers come from the cache: no server is needed
+    if config.offline or BUNDLED_ALIAS in (served_models(running.base_url, 0.5) or []):
         yield running.config(config)
         return
     with serve_local() as server:
