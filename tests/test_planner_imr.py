@@ -108,11 +108,12 @@ def test_cache_hits_make_no_request(llm_server: ScriptedLLM, tmp_path: Path) -> 
     assert again.llm.usage.to_json()["plan"]["cached"] == 1
 
 
-def test_auto_uses_imr_with_a_model_and_needs_one_for_imr(llm_server: ScriptedLLM) -> None:
+def test_the_model_planners_need_a_model(llm_server: ScriptedLLM) -> None:
     llm = OpenAIBackend(LLMConfig(model="scripted", base_url=llm_server.url))
-    assert get_planner("auto", llm).name == "imr"
-    with pytest.raises(ModelError, match="needs a model"):
-        get_planner("imr", None)
+    assert get_planner("imr", llm).name == "imr"
+    for name in ("imr", "goal"):
+        with pytest.raises(ModelError, match=f"the {name} planner needs a model"):
+            get_planner(name, None)
 
 
 def test_a_cut_off_answer_goes_back_as_too_long_not_as_parse_errors(

@@ -59,7 +59,7 @@ class ExamplePlanner:
 def polishing_run(solver: str = "fifo") -> RunResult:
     """The pipeline on the polishing example, planned by its plan.json (offline)."""
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(imr.pipeline, "get_planner", lambda name, llm=None: ExamplePlanner())
+        mp.setattr(imr.pipeline, "get_planner", lambda name, llm=None, rounds=2: ExamplePlanner())
         result = run(SCENE, INSTRUCTION, RunOptions(planner="example", solver=solver))
     assert result.ok, result.error
     return result

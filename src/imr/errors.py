@@ -62,6 +62,13 @@ class PlanError(InputError):
     kind = "plan"
 
 
+class GoalsError(InputError):
+    """A goal specification names what the scene lacks, or asks for what this cell cannot
+    do; each problem is located in the spec (`goals[1].destination`)."""
+
+    kind = "goals"
+
+
 class TreeError(InputError):
     """An operation process tree is malformed."""
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from imr.errors import ImrError
 from imr.execution import ExecutionResult, execute
+from imr.goals import GoalSpec, compile_goals, describe
 from imr.graph import DisjunctiveGraph, build_graph
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.llm import LLM
@@ -40,12 +41,14 @@ class RunOptions:
     llm: LLM | None = None
     tree: ProcessTree | None = None
     repair_rounds: int = 2
+    goals: GoalSpec | None = None  # plan from these goals instead of an instruction
+    goals_source: str = "goals"  # where they came from, for messages
 
 
 @dataclass
 class RunResult:
     scene: Scene
-    instruction: str
+    instruction: str  # empty when the run was given goals instead
     options: RunOptions
     planned: PlanResult | None = None
     graph: DisjunctiveGraph | None = None
@@ -56,6 +59,11 @@ class RunResult:
     timings: dict[str, float] = field(default_factory=dict)
     error: ImrError | None = None  # why the run stopped early, if it did
     failed_stage: str | None = None
+
+    @property
+    def understood(self) -> GoalSpec | None:
+        """What the planner understood (or the goals given), as goals."""
+        return None if self.planned is None else self.planned.goals
 
     @property
     def goal(self) -> list[str]:
@@ -98,6 +106,7 @@ class RunResult:
             "scene": self.scene.name,
             "planner": self.planned.planner if self.planned else None,
             "planner_notes": list(self.planned.notes) if self.planned else [],
+            "understood": describe(self.scene, self.understood) if self.understood else [],
             "solver": self.options.solver,
             "generator": self.options.generator,
             "operations": len(self.planned.plan.operations) if self.planned else 0,
@@ -134,6 +143,12 @@ def _stage(result: RunResult, name: str, progress: Progress | None) -> Iterator[
             progress(name, "done")
 
 
+def plan_from_goals(scene: Scene, goals: GoalSpec, source: str = "goals") -> PlanResult:
+    """The plan stage for goals given directly: compiled, no planner, no model."""
+    compiled = compile_goals(scene, goals, source)
+    return PlanResult("goals", compiled.plan, flexible=True, notes=compiled.notes, goals=goals)
+
+
 def run(
     scene: Scene,
     instruction: str,
@@ -151,7 +166,11 @@ def run(
 def _run_stages(result: RunResult, progress: Progress | None) -> None:
     scene, instruction, opts = result.scene, result.instruction, result.options
     with _stage(result, "plan", progress):
-        result.planned = get_planner(opts.planner, opts.llm).plan(scene, instruction)
+        if opts.goals is not None:
+            result.planned = plan_from_goals(scene, opts.goals, opts.goals_source)
+        else:
+            planner = get_planner(opts.planner, opts.llm, opts.repair_rounds)
+            result.planned = planner.plan(scene, instruction)
     with _stage(result, "graph", progress):
         result.graph = build_graph(scene, result.planned.plan)
     with _stage(result, "schedule", progress):

@@ -11,6 +11,8 @@ import typer
 
 from imr import examples
 from imr.cli.app import app, friendly, out
+from imr.errors import UserError
+from imr.goals import goals_schema
 from imr.plan import TaskPlan, load_plan
 from imr.scene import Scene, load_scene
 
@@ -18,6 +20,7 @@ from imr.scene import Scene, load_scene
 class SchemaName(StrEnum):
     scene = "scene"
     plan = "plan"
+    goals = "goals"
 
 
 @app.command()
@@ -39,8 +42,21 @@ def validate(
 
 
 @app.command()
-def schema(which: Annotated[SchemaName, typer.Argument(help="scene or plan")]) -> None:
-    """Print the JSON Schema of scene or plan files."""
+@friendly
+def schema(
+    which: Annotated[SchemaName, typer.Argument(help="scene, plan or goals")],
+    scene: Annotated[
+        Path | None,
+        typer.Option(help="For goals: restrict ids to this scene's workpieces and machines."),
+    ] = None,
+) -> None:
+    """Print the JSON Schema of scene, plan or goals files."""
+    if which is SchemaName.goals:
+        loaded = load_scene(scene) if scene is not None else None
+        out.print_json(json.dumps(goals_schema(loaded)))
+        return
+    if scene is not None:
+        raise UserError("--scene goes with `imr schema goals` only")
     model = Scene if which is SchemaName.scene else TaskPlan
     out.print_json(json.dumps(model.model_json_schema()))
 

@@ -13,7 +13,8 @@ from imr import examples
 from imr.cli.app import EXIT_INPUT, EXIT_INTERNAL, EXIT_NO_SCHEDULE, app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.cli.scheduling import ExampleOpt, SolverName, SolverOpt
-from imr.errors import InternalError, UserError
+from imr.errors import InputError, InternalError, UserError
+from imr.goals import describe, load_goals
 from imr.llm import OpenAIBackend
 from imr.pipeline import NoScheduleError, RunOptions, RunResult, run
 from imr.planners import PLANNERS
@@ -23,12 +24,14 @@ from imr.report.tables import timeline_table
 from imr.scene import load_scene
 
 OFFLINE_NOTE = (
-    " (the offline default; configure an LLM with --model or IMR_LLM_MODEL for the imr planner)"
+    " (the offline default; with an LLM configured, --model or IMR_LLM_MODEL, what it cannot"
+    " read goes to the goal planner)"
 )
 
 
 def _plan_table(result: RunResult) -> Table:
-    table = Table(title=f"Plan ({result.planned.planner if result.planned else '?'} planner)")
+    name = result.planned.planner if result.planned else "?"
+    table = Table(title="Plan (from the goals)" if name == "goals" else f"Plan ({name} planner)")
     for col in ("operation", "type", "workpiece", "machine 1", "machine 2", "robot"):
         table.add_column(col)
     plan = result.final_plan
@@ -47,9 +50,12 @@ def _plan_table(result: RunResult) -> Table:
 
 def _outcome(result: RunResult) -> None:
     s = result.summary()
-    if result.planned is not None:
-        offline = "" if result.options.llm else OFFLINE_NOTE
+    if result.planned is not None and result.planned.planner == "goals":
+        out.print(f"planner: none (goals from {result.options.goals_source})")
+    elif result.planned is not None:
+        offline = "" if result.options.llm or result.planned.planner != "symbolic" else OFFLINE_NOTE
         out.print(f"planner: {result.planned.planner}{offline}")
+    if result.planned is not None:
         for note in result.planned.notes:
             out.print(f"  note: {note}")
     if result.solved is not None and result.solved.schedule is not None:
@@ -69,10 +75,22 @@ def _outcome(result: RunResult) -> None:
         out.print(f"LLM: {calls} calls, {tokens} tokens, {cached} cached")
 
 
+def _understood(result: RunResult) -> None:
+    """What was understood, before the plan: a misreading shows here, not in transports."""
+    if result.understood is None:
+        return
+    given = result.planned is not None and result.planned.planner == "goals"
+    out.print("goals (given):" if given else "understood:")
+    for line in describe(result.scene, result.understood):
+        out.print(f"  {line}", markup=False)
+
+
 def _fail(result: RunResult) -> None:
     error = result.error
     if error is not None:
-        err.print(f"error: {result.failed_stage}: {error}", markup=False)
+        lines = error.lines() if isinstance(error, InputError) else [str(error)]
+        for line in lines:
+            err.print(f"error: {result.failed_stage}: {line}", markup=False)
         code = EXIT_INPUT
         if isinstance(error, NoScheduleError):
             code = EXIT_NO_SCHEDULE
@@ -97,6 +115,12 @@ def run_command(
         str | None, typer.Argument(help="What to do, in plain words.", show_default=False)
     ] = None,
     example: ExampleOpt = None,
+    goals: Annotated[
+        Path | None,
+        typer.Option(
+            help="Plan from this goals JSON instead of an instruction (see `imr schema goals`)."
+        ),
+    ] = None,
     planner: Annotated[str, typer.Option(help=f"One of: {', '.join(PLANNERS)}.")] = "auto",
     solver: SolverOpt = SolverName["fifo"],
     generator: Annotated[str, typer.Option(help=f"One of: {', '.join(GENERATORS)}.")] = "tree",
@@ -112,19 +136,21 @@ def run_command(
     no_cache: NoCacheOpt = False,
 ) -> None:
     """Plan, schedule, generate the program, run it in the simulator and check the result."""
+    if goals is not None and instruction:
+        raise UserError("give an instruction or --goals, not both")
     if example is not None:
         scene = scene or examples.example_file(example, "scene.json")
-        instruction = (
-            instruction or examples.example_file(example, "instruction.txt").read_text().strip()
-        )
-    if scene is None or not instruction:
+        if goals is None and not instruction:
+            instruction = examples.example_file(example, "instruction.txt").read_text().strip()
+    if scene is None or (not instruction and goals is None):
         raise UserError('give SCENE and "INSTRUCTION", or --example NAME (see `imr examples`)')
     loaded = load_scene(scene)
+    spec = load_goals(goals) if goals is not None else None
     config = llm_config(model, base_url, cache, offline, no_cache)
     options = RunOptions(
         planner=planner, solver=solver.value, generator=generator, time_limit=time_limit,
         llm=OpenAIBackend(config) if config.configured else None,
-        tree=load_tree(tree) if tree else None,
+        tree=load_tree(tree) if tree else None, goals=spec, goals_source=str(goals),
     )  # fmt: skip
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
                   console=err, transient=not err.is_terminal) as bar:  # fmt: skip
@@ -136,7 +162,8 @@ def run_command(
             else:
                 bar.update(tasks[stage], completed=1)
 
-        result = run(loaded, instruction, options, progress)
+        result = run(loaded, instruction or "", options, progress)
+    _understood(result)
     if result.planned is not None:
         out.print(_plan_table(result))
     if result.f is not None:

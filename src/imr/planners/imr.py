@@ -13,6 +13,7 @@ from typing import Any
 from pydantic import Field, ValidationError
 
 from imr.errors import ModelError
+from imr.goals.understood import goals_from_plan
 from imr.jsonio import problems_from_validation
 from imr.llm import LLM, Message, ParseError, extract_json
 from imr.llm.prompts import render_prompt
@@ -74,7 +75,8 @@ class ImrPlanner:
             answer = done.text
             plan, problems = (None, [CUT_OFF]) if done.truncated else _read(answer, scene)
             if plan is not None:
-                return PlanResult(self.name, plan, attempts=attempt)
+                goals = goals_from_plan(scene, plan)
+                return PlanResult(self.name, plan, attempts=attempt, goals=goals)
             listed = "\n".join(f"- {p}" for p in problems)
             messages = [
                 *messages,

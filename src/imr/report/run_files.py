@@ -1,4 +1,5 @@
-"""The files a run leaves behind, each loadable on its own: plan.json (with the robots the
+"""The files a run leaves behind, each loadable on its own: goals.json (what the planner
+understood; `imr run --goals` takes it back), plan.json (with the robots the
 schedule used), graph.json and graph.dot (G), schedule.json, schedule_graph.dot (F),
 gantt.png, program.py, tree.json (the process tree the program was generated with),
 trace.json, status.json and summary.json; then report.html (`imr.report.html`) and the
@@ -28,6 +29,8 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
     written = [_dump(out / "summary.json", result.summary())]
     (out / "instruction.txt").write_text(result.instruction + "\n", encoding="utf-8")
     written.append(_dump(out / "scene.json", result.scene.model_dump(mode="json")))
+    if result.understood is not None:
+        written.append(_dump(out / "goals.json", result.understood.model_dump(mode="json")))
     plan = result.final_plan
     if plan is not None:
         written.append(_dump(out / "plan.json", plan.model_dump(mode="json")))

@@ -63,9 +63,20 @@ def cell_section(files: RunFiles, drawing: CellDrawing | None) -> str:
 
 def plan_section(files: RunFiles) -> str:
     s = files.summary
+    said = files.instruction or (
+        "(no instruction: planned from goals)"
+        if s.get("planner") == "goals"
+        else "(no instruction.txt)"
+    )
+    understood = s.get("understood") or []
     head = [
-        f'<blockquote class="instruction">{esc(files.instruction or "(no instruction.txt)")}'
-        "</blockquote>",
+        f'<blockquote class="instruction">{esc(said)}</blockquote>',
+        "<h3>Understood</h3>"
+        + (
+            '<ul class="understood">' + "".join(f"<li>{esc(u)}</li>" for u in understood) + "</ul>"
+            if understood
+            else missing("The planner stated no goals.")
+        ),
         facts(
             [
                 ("planner", s.get("planner") or "?"),

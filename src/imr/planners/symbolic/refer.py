@@ -13,11 +13,12 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from imr.errors import InstructionError
+from imr.goals.joins import assemblies, base_and_parts
+from imr.goals.text import listing
 from imr.planners.symbolic.context import Context
-from imr.planners.symbolic.joins import assemblies, base_and_parts
 from imr.planners.symbolic.lexicon import PART_NOUNS, is_plural, singular, state_word
 from imr.planners.symbolic.scenewords import SceneWords
-from imr.planners.symbolic.syntax import Phrase, Prep, listing, not_understood
+from imr.planners.symbolic.syntax import Phrase, Prep, not_understood
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE
 

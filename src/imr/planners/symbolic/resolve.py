@@ -19,8 +19,8 @@ from __future__ import annotations
 from contextlib import suppress
 
 from imr.errors import InstructionError
+from imr.goals.intents import Intent
 from imr.planners.symbolic.context import Context
-from imr.planners.symbolic.intents import Intent, pairwise
 from imr.planners.symbolic.lexicon import TO_BIN, words
 from imr.planners.symbolic.places import PlaceReader, Places
 from imr.planners.symbolic.refer import Referrer
@@ -251,3 +251,24 @@ def _ops(verbs: list[Verb], processes: list[OperationType]) -> list[OperationTyp
     """One operation per verb: transports stay, the others take `processes` in turn."""
     it = iter(processes)
     return [T if v.op is T else next(it, v.op) for v in verbs]
+
+
+def pairwise(intent: Intent, where: str) -> list[Intent]:
+    """'Move W1 and W2 to A and B respectively': W1 to A, W2 to B."""
+    if not intent.machines and not intent.partners:
+        return [intent]
+    places = intent.machines or intent.partners
+    if len(places) != len(intent.workpieces):
+        raise InstructionError(
+            f"'respectively' in {where} pairs {len(intent.workpieces)} workpieces with "
+            f"{len(places)} places"
+        )
+    out: list[Intent] = []
+    for wp, place in zip(intent.workpieces, places, strict=True):
+        one = Intent(intent.op, [wp], where, intent.verb, via=intent.via, one=True)
+        if intent.machines:
+            one.machines = [place]
+        else:
+            one.partners = [place]
+        out.append(one)
+    return out

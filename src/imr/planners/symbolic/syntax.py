@@ -98,11 +98,6 @@ def quoted(text: str, start: int, end: int) -> str:
     return '"' + " ".join(text[start:end].split()) + '"'
 
 
-def listing(ids: list[str], limit: int = 12) -> str:
-    shown = ", ".join(ids[:limit])
-    return shown + (f" and {len(ids) - limit} more" if len(ids) > limit else "")
-
-
 def not_understood(words: list[str], where: str, verb: bool = False) -> InstructionError:
     shown = ", ".join(f"'{w}'" for w in words)
     hint = f": known actions are {KNOWN_ACTIONS}; {LLM_HINT}" if verb else f"; {LLM_HINT}"

@@ -4,8 +4,8 @@
 from __future__ import annotations
 
 from imr.errors import InstructionError
-from imr.planners.symbolic.intents import Intent
-from imr.planners.symbolic.syntax import listing
+from imr.goals.intents import Intent
+from imr.goals.text import listing, names
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
 
@@ -52,7 +52,7 @@ def joined(scene: Scene, intent: Intent, notes: list[str]) -> list[str]:
             if intent.partners and base not in intent.partners:
                 raise InstructionError(
                     f"the scene puts '{wp}' onto '{base}', not onto "
-                    f"{_names(intent.partners)} ({intent.where})"
+                    f"{names(intent.partners)} ({intent.where})"
                 )
             out.append(wp)
         elif named:
@@ -60,7 +60,7 @@ def joined(scene: Scene, intent: Intent, notes: list[str]) -> list[str]:
             out += [p for p in named if p not in chosen]
         elif intent.partners:
             raise InstructionError(
-                f"the scene does not say that '{wp}' goes onto {_names(intent.partners)} "
+                f"the scene does not say that '{wp}' goes onto {names(intent.partners)} "
                 f"(it has no assemble_onto) ({intent.where})"
             )
         elif intent.op is OperationType.ASSEMBLE and parts:
@@ -90,7 +90,3 @@ def check_capacity(scene: Scene, where: dict[str, str]) -> None:
                 f"plan would leave {len(left)} there ({listing(left)}); say where they go "
                 "afterwards"
             )
-
-
-def _names(ids: list[str]) -> str:
-    return " or ".join(f"'{i}'" for i in ids)

@@ -16,9 +16,10 @@ from dataclasses import dataclass, field
 from itertools import pairwise
 
 from imr.errors import InstructionError
-from imr.planners.symbolic.intents import Intent
-from imr.planners.symbolic.joins import check_capacity, joined, related
-from imr.planners.symbolic.paths import MachineGraph, able, probe, why_nobody
+from imr.goals.intents import Intent
+from imr.goals.joins import check_capacity, joined, related
+from imr.goals.paths import MachineGraph, able, probe, why_nobody
+from imr.goals.text import names
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
@@ -40,8 +41,9 @@ class Routes:
 
 
 class Router:
-    def __init__(self, scene: Scene) -> None:
+    def __init__(self, scene: Scene, fixed: frozenset[str] = frozenset()) -> None:
         self.scene = scene
+        self.fixed = fixed  # workpieces that must stay where they are
         self.graph = MachineGraph(scene)
         self.loc = dict(scene.initial_location)
         self.steps: dict[str, list[Step]] = {w.id: [] for w in scene.workpieces}
@@ -59,16 +61,24 @@ class Router:
 
     def run(self, intents: list[Intent]) -> Routes:
         for intent in intents:
-            self._check(intent)
-            targets = intent.workpieces
-            if intent.op in (W, A):
-                targets = joined(self.scene, intent, self.notes)
-            for wp in targets:
-                self._see(wp)
-                if intent.op is T:
-                    self._move(wp, intent)
-                else:
-                    self._process(wp, intent)
+            self.step(intent)
+        return self.finish()
+
+    def step(self, intent: Intent) -> None:
+        """Route one intent; an `InstructionError` says why it cannot be done."""
+        self._check(intent)
+        targets = intent.workpieces
+        if intent.op in (W, A):
+            targets = joined(self.scene, intent, self.notes)
+        for wp in targets:
+            self._see(wp)
+            if intent.op is T:
+                self._move(wp, intent)
+            else:
+                self._process(wp, intent)
+
+    def finish(self) -> Routes:
+        """Check what the intents left undone or overfull, and return the routes."""
         for wp, intent in self.picked.items():
             raise InstructionError(
                 f"'{intent.verb}' in {intent.where} does not say where '{wp}' goes; name a "
@@ -93,11 +103,11 @@ class Router:
             for wp in wps:
                 began = self.scene.initial_location.get(wp)
                 if self.loc.get(wp) not in machines and not (intent.lenient and began in machines):
-                    names = _names(machines)
+                    on = names(machines)
                     hosts = any(self.scene.machines_by_id[m].hosts(intent.op) for m in machines)
-                    why = "" if hosts else f", and {names} does not host {intent.op.value}"
+                    why = "" if hosts else f", and {on} does not host {intent.op.value}"
                     raise InstructionError(
-                        f"'{wp}' is on '{self.loc.get(wp)}' at that point, not on {names}{why} "
+                        f"'{wp}' is on '{self.loc.get(wp)}' at that point, not on {on}{why} "
                         f"({intent.where})"
                     )
 
@@ -131,7 +141,7 @@ class Router:
         taking = [m for m in candidates if machines[m].hosts(T)]
         if not taking:
             raise InstructionError(
-                f"{_names(candidates)} takes no transports, so '{wp}' cannot be put there "
+                f"{names(candidates)} takes no transports, so '{wp}' cannot be put there "
                 f"({intent.where})"
             )
         here = self.loc[wp]
@@ -142,7 +152,7 @@ class Router:
             raise self.graph.unreachable(wp, here, taking[0])
         if one and len(reach) > 1:
             raise InstructionError(
-                f"the destination in {intent.where} could be {_names([m for m, _ in reach])}; "
+                f"the destination in {intent.where} could be {names([m for m, _ in reach])}; "
                 "name one"
             )
         near = {self.loc[r] for r in related(self.scene, wp) if r in self.loc}
@@ -167,6 +177,8 @@ class Router:
         here = self.loc[wp]
         if here == target:
             return
+        if wp in self.fixed:
+            raise InstructionError(f"'{wp}' must stay on '{here}', but this needs it on '{target}'")
         if wp in self.bases and self.bases[wp][1] == here:
             part = self.bases.pop(wp)[0]
             self.notes.append(
@@ -226,8 +238,8 @@ class Router:
             named = [m for m in hosts if m in intent.machines]
             if not named:
                 raise InstructionError(
-                    f"{_names(intent.machines)} does not host {op.value} ({intent.where}); "
-                    f"machines that do: {_names(hosts)}"
+                    f"{names(intent.machines)} does not host {op.value} ({intent.where}); "
+                    f"machines that do: {names(hosts)}"
                 )
             hosts = named
         fit = [m for m in hosts if able(self.scene, op, wp, m)]
@@ -248,7 +260,7 @@ class Router:
         """Where `wp` is welded or assembled onto `base`; both are brought there."""
         candidates = self._capable(wp, intent)
         at_base, at_part = self.loc[base], self.loc[wp]
-        if at_base in candidates:
+        if at_base in candidates and not (wp in self.fixed and at_part in candidates):
             target = at_base
         elif at_part in candidates and self.graph.path(at_base, at_part) is not None:
             target = at_part
@@ -274,7 +286,3 @@ class Router:
         self._go(wp, target)
         self.bases[base] = (wp, target)
         return target
-
-
-def _names(ids: list[str]) -> str:
-    return " or ".join(f"'{i}'" for i in ids)
