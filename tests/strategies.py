@@ -197,3 +197,31 @@ def brute_force_optimum(graph: DisjunctiveGraph) -> int | None:
                 best = horizon
                 break
     return best
+
+
+@st.composite
+def goal_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
+    """A random valid cell (some parts welded onto a base) and random goals for it, as
+    JSON: ids from the scene, machines that may or may not suit, reachable or not."""
+    scene, _ = draw(cells())
+    data = scene.model_dump(mode="json")
+    ids = [w["id"] for w in data["workpieces"]]
+    if len(ids) > 1 and draw(st.booleans()):
+        data["workpieces"][1]["assemble_onto"] = ids[0]
+    scene = Scene.model_validate(data)
+    goals = []
+    for wp in draw(st.lists(st.sampled_from(ids), min_size=1, max_size=len(ids), unique=True)):
+        processes = [
+            {"type": kind, "machine": draw(st.sampled_from([None, None, None, *MACHINES]))}
+            for kind in draw(st.lists(st.sampled_from(["polish", "weld"]), unique=True))
+        ]
+        goal: dict[str, Any] = {"workpiece": wp, "processes": processes}
+        goal["destination"] = draw(st.sampled_from([None, *MACHINES]))
+        if not processes and goal["destination"] is None:
+            goal["destination"] = draw(st.sampled_from(MACHINES))
+        goal["stays"] = draw(st.booleans()) and goal["destination"] is None
+        base = scene.workpieces_by_id[wp].assemble_onto
+        if base and any(p["type"] == "weld" for p in processes) and draw(st.booleans()):
+            goal["onto"] = base
+        goals.append(goal)
+    return scene, {"goals": goals}

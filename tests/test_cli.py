@@ -413,3 +413,24 @@ def test_schedule_json_names_every_operations_machines(invoke: Any) -> None:
         "end": 1,
     }
     assert rows["O2"]["machine_2"] is None
+
+
+def test_schema_goals_for_a_scene_lists_its_ids(invoke: Any) -> None:
+    result = invoke("schema", "goals", "--scene", SCENE)
+    assert result.exit_code == 0, result.output
+    schema = json.loads(plain(result.stdout))
+    assert schema["$defs"]["WorkpieceGoal"]["properties"]["workpiece"]["enum"] == [
+        "W1",
+        "W2",
+        "W3",
+    ]
+    generic = json.loads(plain(invoke("schema", "goals").stdout))
+    assert generic["title"] == "GoalSpec" and "enum" not in json.dumps(
+        generic["$defs"]["WorkpieceGoal"]
+    )
+
+
+def test_schema_scene_option_is_for_goals_only(invoke: Any) -> None:
+    result = invoke("schema", "plan", "--scene", SCENE)
+    assert result.exit_code == 1
+    assert result.stderr.strip() == "error: --scene goes with `imr schema goals` only"

@@ -48,6 +48,7 @@ from imr.llm.local import (
 )
 from imr.pipeline import RunOptions, run
 from imr.plan.validate import check_plan
+from imr.planners.goal import GoalPlanner
 from imr.planners.imr import CUT_OFF, ImrPlanner, _read
 from imr.programs.render import parse_program
 from imr.sandbox.static import check_program
@@ -212,6 +213,31 @@ def test_every_planner_answer_is_a_valid_plan_or_rejected_with_reasons(
         if (plan is None or done.truncated) and i + 1 < len(llm.requests):
             repair = llm.requests[i + 1][-1]["content"]  # what went back to the model
             assert (CUT_OFF if done.truncated else problems[0]) in repair
+
+
+@local_llm
+def test_the_goal_planners_answers_name_only_the_scenes_ids(server: LocalServer) -> None:
+    """The per-scene schema, enforced by llama.cpp's grammar: whatever the model means,
+    it can only name this scene's workpieces and machines."""
+    scene, instruction = polishing()
+    llm = Recording(backend(server))
+    try:
+        result = GoalPlanner(llm).plan(scene, instruction)
+    except ModelError as exc:
+        assert "still unusable after 2 repair round(s)" in str(exc)
+        assert len(llm.answers) == 3
+    else:
+        assert check_plan(scene, result.plan, flexible=True) == []
+        assert len(llm.answers) == result.attempts and result.goals is not None
+    machines = set(scene.machines_by_id)
+    for done in llm.answers:
+        if done.truncated:
+            continue
+        for goal in json.loads(done.text)["goals"]:
+            assert goal["workpiece"] in scene.workpieces_by_id, done.text
+            assert goal.get("destination") in machines | {None}, done.text
+            for process in goal.get("processes", []):
+                assert process.get("machine") in machines | {None}, done.text
 
 
 @local_llm

@@ -203,3 +203,102 @@ def test_a_bad_instruction_is_one_clear_line(instruction: str, says: str) -> Non
     assert "Traceback" not in result.stderr + result.stdout
     last = result.stderr.strip().splitlines()[-1]
     assert last.startswith("error: ") and says in last
+
+
+# -- goals -------------------------------------------------------------------------------
+
+
+def write_goals(path: Path, goals: Any) -> str:
+    path.write_text(json.dumps(goals))
+    return str(path)
+
+
+def test_the_main_job_says_what_it_understood_before_the_plan() -> None:
+    result = invoke("run", "--example", "polishing")
+    assert result.exit_code == 0, result.stderr
+    lines = result.stdout.splitlines()
+    start = lines.index("understood:")
+    assert lines[start + 1 : start + 4] == [
+        f"  {w}: polish, then Conveyor belt" for w in ("W1", "W2", "W3")
+    ]
+    assert start < next(i for i, line in enumerate(lines) if "Plan (symbolic planner)" in line)
+
+
+def test_run_with_goals_reaches_them_and_writes_them_back(tmp_path: Path) -> None:
+    goals = {"goals": [{"workpiece": "W2", "processes": ["polish"], "destination": "Conveyor belt"},
+                       {"workpiece": "W3", "stays": True}]}  # fmt: skip
+    out = tmp_path / "run"
+    result = invoke("run", "--example", "polishing", "--goals",
+                    write_goals(tmp_path / "goals.json", goals), "--out", str(out))  # fmt: skip
+    assert result.exit_code == 0, result.stderr
+    assert (
+        "goals (given):\n  W2: polish, then Conveyor belt\n  W3: stays on Pallet" in result.stdout
+    )
+    assert "goal reached: 2/2" in result.stdout and "planner: none (goals from" in result.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ok"] and summary["understood"] == [
+        "W2: polish, then Conveyor belt",
+        "W3: stays on Pallet",
+    ]
+    assert json.loads((out / "goals.json").read_text())["goals"][0]["workpiece"] == "W2"
+    assert "<h3>Understood</h3>" in (out / "report.html").read_text()
+
+
+def test_a_runs_goals_json_replans_to_the_same_end(tmp_path: Path) -> None:
+    first = tmp_path / "first"
+    assert invoke("run", "--example", "polishing", "--out", str(first)).exit_code == 0
+    again = invoke("run", "--example", "polishing", "--goals", str(first / "goals.json"))
+    assert again.exit_code == 0, again.stderr
+    assert "goal reached: 6/6" in again.stdout
+
+
+@pytest.mark.parametrize(
+    ("goals", "line"),
+    [
+        (
+            [{"workpiece": "W9", "destination": "Conveyor belt"}],
+            "goals[0].workpiece: unknown workpiece 'W9'; the scene has W1, W2, W3",
+        ),
+        (
+            [{"workpiece": "W1", "processes": [{"type": "polish", "machine": "Grinder"}]}],
+            "goals[0].processes[0].machine: unknown machine 'Grinder'; machines that host polish: "
+            "'Polishing table 1'",
+        ),
+        (
+            [{"workpiece": "W1", "processes": ["polish"], "stays": True}],
+            "goals[0].processes[0]: W1 must stay on 'Pallet', which does not host polish; drop "
+            "'stays' or the process",
+        ),
+    ],
+)
+def test_goals_the_cell_cannot_meet_are_refused_in_one_line(
+    tmp_path: Path, goals: Any, line: str
+) -> None:
+    path = write_goals(tmp_path / "goals.json", goals)
+    result = invoke("run", "--example", "polishing", "--goals", path)
+    assert result.exit_code == 1 and "Traceback" not in result.stderr + result.stdout
+    assert result.stderr.strip().splitlines()[-1] == f"error: plan: {path}: {line}"
+
+
+def test_an_unreachable_goal_is_refused_in_one_line(tmp_path: Path) -> None:
+    data = SCENE.model_dump(mode="json")
+    data["machines"].append({"id": "Far bin", "kind": "bin"})
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps(data))
+    path = write_goals(tmp_path / "goals.json", [{"workpiece": "W1", "destination": "Far bin"}])
+    result = invoke("run", str(scene), "--goals", path)
+    assert result.exit_code == 1
+    assert result.stderr.strip().splitlines() == [
+        f"error: plan: {path}: goals[0]: no robot can bring 'W1' from 'Pallet' to 'Far bin': no "
+        "robot with a gripper reaches both, and no chain of machines linked by such robots "
+        "connects them"
+    ]
+
+
+def test_goals_and_an_instruction_together_are_refused(tmp_path: Path) -> None:
+    path = write_goals(tmp_path / "goals.json", [{"workpiece": "W1", "stays": True}])
+    result = invoke(
+        "run", str(example_file("polishing", "scene.json")), "Polish W1", "--goals", path
+    )
+    assert result.exit_code == 1
+    assert result.stderr.strip() == "error: give an instruction or --goals, not both"

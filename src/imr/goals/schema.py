@@ -14,11 +14,16 @@ from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
 
-def goals_schema(scene: Scene | None = None, reasoning: bool = False) -> dict[str, Any]:
-    """GoalSpec's schema; with a scene, ids restricted to that scene's. `reasoning` adds
-    a first field for a model's chain of thought."""
+def goals_schema(scene: Scene | None = None, for_model: bool = False) -> dict[str, Any]:
+    """GoalSpec's schema; with a scene, ids restricted to that scene's.
+
+    `for_model` makes it a structured-output target: a first field for the model's chain
+    of thought, and every field of a goal required (null, false or [] where nothing
+    applies), so that a model decides each one instead of stopping after the id (a
+    grammar-constrained model may end an object as soon as the schema allows), as
+    strict structured-output modes also demand."""
     schema = copy.deepcopy(GoalSpec.model_json_schema())
-    if reasoning:
+    if for_model:
         schema["properties"] = {
             "reasoning": {
                 "type": "string",
@@ -27,6 +32,9 @@ def goals_schema(scene: Scene | None = None, reasoning: bool = False) -> dict[st
             **schema["properties"],
         }
         schema["required"] = ["reasoning", *schema.get("required", [])]
+        for model in schema["$defs"].values():
+            if "properties" in model:
+                model["required"] = list(model["properties"])
     if scene is None:
         return schema
     defs = schema["$defs"]

@@ -45,7 +45,12 @@ def scene_summary(scene: Scene) -> dict[str, str]:
     for m in scene.machines:
         hosts = ", ".join(op.value for op in m.operations) or "nothing"
         machines.append(f"- {m.id!r} ({m.kind.value}): hosts {hosts}")
-    return {"workpieces": "\n".join(wps) or "(none)", "machines": "\n".join(machines)}
+    cell = " - ".join(t for t in (scene.name, scene.description) if t) or "(unnamed)"
+    return {
+        "cell": cell,
+        "workpieces": "\n".join(wps) or "(none)",
+        "machines": "\n".join(machines),
+    }
 
 
 class GoalPlanner:
@@ -72,7 +77,7 @@ class GoalPlanner:
 
     def plan(self, scene: Scene, instruction: str) -> PlanResult:
         messages = self.messages(scene, instruction)
-        schema = goals_schema(scene, reasoning=True)
+        schema = goals_schema(scene, for_model=True)
         problems: list[str] = []
         for attempt in range(1, self.repair_rounds + 2):
             done = self.llm.complete(messages, schema=schema, stage="plan")

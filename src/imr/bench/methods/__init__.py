@@ -13,7 +13,7 @@ from imr.bench.methods.lamma_o import LAMMA_O
 from imr.bench.methods.lamma_s import LAMMA_S
 from imr.bench.methods.lip_o import LipO
 from imr.bench.methods.oracle import OracleMethod
-from imr.bench.methods.pipelines import IMR, IMR_CPSAT, SYMBOLIC, PipelineMethod
+from imr.bench.methods.pipelines import AUTO, GOAL, IMR, IMR_CPSAT, SYMBOLIC, PipelineMethod
 from imr.bench.methods.smart_llm import SmartLLM
 from imr.errors import UnknownNameError
 from imr.programs.generators import GENERATORS
@@ -22,6 +22,8 @@ METHODS: dict[str, Callable[[], BenchMethod]] = {
     "imr": lambda: IMR,
     "imr-cpsat": lambda: IMR_CPSAT,
     "symbolic": lambda: SYMBOLIC,
+    "goal": lambda: GOAL,
+    "auto": lambda: AUTO,
     "oracle": OracleMethod,
     "smart-llm": SmartLLM,
     "lamma-s": lambda: LAMMA_S,
@@ -35,7 +37,7 @@ METHODS: dict[str, Callable[[], BenchMethod]] = {
 
 def get_method(name: str, generator: str | None = None) -> BenchMethod:
     """The method by name; `generator` swaps the program generator of imr's own pipeline
-    methods (imr, imr-cpsat, symbolic), e.g. `tree` where LLM programs take too long."""
+    methods (imr, imr-cpsat, symbolic, goal, auto), e.g. `tree` where LLM programs take too long."""
     if name not in METHODS:
         raise UnknownNameError("benchmark method", name, METHODS)
     method = METHODS[name]()

@@ -1,7 +1,9 @@
 """The methods that are imr's own pipeline with different settings: `imr` (the paper's:
 rules + chain-of-thought planning, disjunctive graph + FIFO, tree-guided LLM programs),
-`imr-cpsat` (the same with the exact solver) and `symbolic` (offline planner and
-deterministic tree programs, no model)."""
+`imr-cpsat` (the same with the exact solver), `symbolic` (offline planner and
+deterministic tree programs, no model), `goal` (a model asked for the goals only, compiled
+by the symbolic planner's router; tree-guided LLM programs) and `auto` (symbolic, the goal
+planner where symbolic refuses; tree-walk programs, as `imr run` by default)."""
 
 from __future__ import annotations
 
@@ -36,3 +38,5 @@ IMR_CPSAT = PipelineMethod(
 SYMBOLIC = PipelineMethod(
     "symbolic", planner="symbolic", solver="cpsat", generator="tree", uses_llm=False
 )
+GOAL = PipelineMethod("goal", planner="goal", solver="cpsat", generator="llm", uses_llm=True)
+AUTO = PipelineMethod("auto", planner="auto", solver="cpsat", generator="tree", uses_llm=True)
