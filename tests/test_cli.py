@@ -434,3 +434,21 @@ def test_schema_scene_option_is_for_goals_only(invoke: Any) -> None:
     result = invoke("schema", "plan", "--scene", SCENE)
     assert result.exit_code == 1
     assert result.stderr.strip() == "error: --scene goes with `imr schema goals` only"
+
+
+def test_validate_checks_goals_against_the_cell(invoke: Any, tmp_path: Path) -> None:
+    example = "src/imr/examples/polishing"
+    ok = invoke("validate", f"{example}/scene.json", "--goals", f"{example}/goals.json")
+    assert ok.exit_code == 0, ok.output
+    assert plain(ok.stdout).splitlines()[-1] == (
+        f"ok: {example}/goals.json: 3 goals, reached by 9 operations"
+    )
+    bad = tmp_path / "goals.json"
+    bad.write_text(json.dumps([{"workpiece": "W1", "destination": "Polishing table 2"}]))
+    result = invoke("validate", f"{example}/scene.json", "--goals", str(bad))
+    assert_no_traceback(result)
+    assert result.exit_code == 1
+    assert result.stderr.splitlines() == [
+        f"error: {bad}: goals[0].destination: unknown machine 'Polishing table 2'; the scene "
+        "has Pallet, Polishing table 1, Conveyor belt"
+    ]

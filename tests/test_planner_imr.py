@@ -12,6 +12,7 @@ import pytest
 
 from imr.errors import ModelError
 from imr.examples import example_file
+from imr.goals import describe
 from imr.llm import LLMConfig, OpenAIBackend
 from imr.planners import get_planner
 from imr.planners.imr import ImrPlanner
@@ -133,3 +134,12 @@ def test_a_cut_off_answer_goes_back_as_too_long_not_as_parse_errors(
     # the cache keeps the finish reason: the replay sends the same repair, from the cache
     replay = ImrPlanner(OpenAIBackend(replace(config, offline=True))).plan(SCENE, INSTRUCTION)
     assert replay.plan == result.plan and replay.attempts == 2
+
+
+def test_the_imr_planner_states_its_plans_goals(llm_server: ScriptedLLM) -> None:
+    llm_server.add(answer(PLAN))
+    result = planner(llm_server).plan(SCENE, INSTRUCTION)
+    assert result.goals is not None
+    assert describe(SCENE, result.goals) == [
+        f"{w}: polish on Polishing table 1, then Conveyor belt" for w in ("W1", "W2", "W3")
+    ]

@@ -12,7 +12,7 @@ import typer
 from imr import examples
 from imr.cli.app import app, friendly, out
 from imr.errors import UserError
-from imr.goals import goals_schema
+from imr.goals import compile_goals, goals_schema, load_goals
 from imr.plan import TaskPlan, load_plan
 from imr.scene import Scene, load_scene
 
@@ -29,8 +29,11 @@ def validate(
     scene: Annotated[Path, typer.Argument(help="Scene JSON file.")],
     plan: Annotated[Path | None, typer.Option(help="Also validate this plan against it.")] = None,
     flexible: Annotated[bool, typer.Option(help="Allow operations without a robot.")] = False,
+    goals: Annotated[
+        Path | None, typer.Option(help="Also check these goals: can this cell reach them?")
+    ] = None,
 ) -> None:
-    """Check a scene (and optionally a plan); print one line per problem."""
+    """Check a scene (and optionally a plan or goals); print one line per problem."""
     loaded = load_scene(scene)
     out.print(
         f"ok: {scene}: {len(loaded.robots)} robots, {len(loaded.machines)} machines, "
@@ -39,6 +42,10 @@ def validate(
     if plan is not None:
         h = load_plan(plan, loaded, flexible=flexible)
         out.print(f"ok: {plan}: {len(h.operations)} operations, {len(h.allocations)} allocations")
+    if goals is not None:
+        spec = load_goals(goals)
+        compiled = compile_goals(loaded, spec, str(goals))
+        out.print(f"ok: {goals}: {len(spec.goals)} goals, reached by {len(compiled.plan.operations)} operations")
 
 
 @app.command()

@@ -13,11 +13,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from imr.errors import GoalsError, ModelError
-from imr.goals import GoalSpec, compile_goals, goals_schema, parse_goals
+from imr.errors import GoalsError
+from imr.goals import Compiled, GoalSpec, compile_goals, goals_schema, parse_goals
 from imr.llm import LLM, Message, ParseError, extract_json
 from imr.llm.prompts import render_prompt
 from imr.planners.base import PlanResult
+from imr.planners.repair import ask_with_repairs
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE
 
@@ -76,35 +77,28 @@ class GoalPlanner:
         ]
 
     def plan(self, scene: Scene, instruction: str) -> PlanResult:
-        messages = self.messages(scene, instruction)
-        schema = goals_schema(scene, for_model=True)
-        problems: list[str] = []
-        for attempt in range(1, self.repair_rounds + 2):
-            done = self.llm.complete(messages, schema=schema, stage="plan")
-            if done.truncated:
-                result, problems = None, [CUT_OFF]
-            else:
-                result, problems = _read(done.text, scene, self.name, attempt)
-            if result is not None:
-                return result
-            listed = "\n".join(f"- {p}" for p in problems)
-            messages = [
-                *messages,
-                {"role": "assistant", "content": done.text},
-                {"role": "user", "content": render_prompt(PROMPTS, "goal_repair", problems=listed)},
-            ]
-        shown = "; ".join(problems[:5]) + (
-            f" (and {len(problems) - 5} more)" if len(problems) > 5 else ""
+        (spec, compiled), attempts = ask_with_repairs(
+            self.llm,
+            self.messages(scene, instruction),
+            goals_schema(scene, for_model=True),
+            lambda answer: _read(answer, scene),
+            rounds=self.repair_rounds,
+            repair="goal_repair",
+            cut_off=CUT_OFF,
+            failure="the model's goals were still unusable",
         )
-        raise ModelError(
-            f"the model's goals were still unusable after {self.repair_rounds} repair "
-            f"round(s): {shown}"
+        return PlanResult(
+            self.name,
+            compiled.plan,
+            flexible=True,
+            notes=compiled.notes,
+            attempts=attempts,
+            goals=spec,
         )
 
 
-def _read(
-    answer: str, scene: Scene, name: str, attempt: int
-) -> tuple[PlanResult | None, list[str]]:
+def _read(answer: str, scene: Scene) -> tuple[tuple[GoalSpec, Compiled] | None, list[str]]:
+    """The goals an answer states and their compiled plan, or the problems found."""
     try:
         data: Any = extract_json(answer)
     except ParseError as exc:
@@ -112,14 +106,7 @@ def _read(
     if isinstance(data, dict):
         data = {k: v for k, v in data.items() if k != "reasoning"}
     try:
-        spec: GoalSpec = parse_goals(data, "answer")
+        spec = parse_goals(data, "answer")
+        return (spec, compile_goals(scene, spec, "answer")), []
     except GoalsError as exc:
         return None, [str(p) for p in exc.problems]
-    try:
-        compiled = compile_goals(scene, spec, "answer")
-    except GoalsError as exc:
-        return None, [str(p) for p in exc.problems]
-    result = PlanResult(
-        name, compiled.plan, flexible=True, notes=compiled.notes, attempts=attempt, goals=spec
-    )
-    return result, []

@@ -12,7 +12,6 @@ from typing import Any
 
 from pydantic import Field, ValidationError
 
-from imr.errors import ModelError
 from imr.goals.understood import goals_from_plan
 from imr.jsonio import problems_from_validation
 from imr.llm import LLM, Message, ParseError, extract_json
@@ -20,6 +19,7 @@ from imr.llm.prompts import render_prompt
 from imr.plan.models import TaskPlan
 from imr.plan.validate import check_plan
 from imr.planners.base import PlanResult
+from imr.planners.repair import ask_with_repairs
 from imr.scene.models import Scene
 from imr.vocabulary import REQUIRED_DEVICES
 
@@ -68,28 +68,17 @@ class ImrPlanner:
         ]
 
     def plan(self, scene: Scene, instruction: str) -> PlanResult:
-        messages = self.messages(scene, instruction)
-        problems: list[str] = []
-        for attempt in range(1, self.repair_rounds + 2):
-            done = self.llm.complete(messages, schema=_schema(), stage="plan")
-            answer = done.text
-            plan, problems = (None, [CUT_OFF]) if done.truncated else _read(answer, scene)
-            if plan is not None:
-                goals = goals_from_plan(scene, plan)
-                return PlanResult(self.name, plan, attempts=attempt, goals=goals)
-            listed = "\n".join(f"- {p}" for p in problems)
-            messages = [
-                *messages,
-                {"role": "assistant", "content": answer},
-                {"role": "user", "content": render_prompt(PROMPTS, "repair", problems=listed)},
-            ]
-        shown = "; ".join(problems[:5]) + (
-            f" (and {len(problems) - 5} more)" if len(problems) > 5 else ""
+        plan, attempts = ask_with_repairs(
+            self.llm,
+            self.messages(scene, instruction),
+            _schema(),
+            lambda answer: _read(answer, scene),
+            rounds=self.repair_rounds,
+            repair="repair",
+            cut_off=CUT_OFF,
+            failure="the model's plan was still invalid",
         )
-        raise ModelError(
-            f"the model's plan was still invalid after {self.repair_rounds} repair round(s): "
-            + shown
-        )
+        return PlanResult(self.name, plan, attempts=attempts, goals=goals_from_plan(scene, plan))
 
 
 #: Sent back for an answer that hit the token limit: whatever JSON it holds is a fragment,
