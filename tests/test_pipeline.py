@@ -302,3 +302,31 @@ def test_goals_and_an_instruction_together_are_refused(tmp_path: Path) -> None:
     )
     assert result.exit_code == 1
     assert result.stderr.strip() == "error: give an instruction or --goals, not both"
+
+
+def test_the_python_api_plans_from_goals() -> None:
+    from imr.goals import load_goals
+
+    goals = load_goals(example_file("polishing", "goals.json"))
+    planned = imr.plan_goals(SCENE, goals)
+    solved, f = imr.schedule(SCENE, planned.plan, solver="cpsat")
+    outcome = imr.execute(SCENE, f, imr.generate_program(SCENE, planned.plan, f))
+    assert planned.goals == goals and solved.makespan == 6
+    assert outcome.executable and sorted(outcome.status) == sorted(
+        [f"{w} at Conveyor belt" for w in ("W1", "W2", "W3")]
+        + [f"{w} is polished" for w in ("W1", "W2", "W3")]
+    )
+
+
+def test_the_goal_planner_runs_the_main_job_and_says_what_the_model_understood(
+    llm_server: ScriptedLLM,
+) -> None:
+    goals = [{"workpiece": w, "processes": [{"type": "polish", "machine": None}],
+              "destination": "Conveyor belt", "stays": False, "onto": None}
+             for w in ("W1", "W2", "W3")]  # fmt: skip
+    llm_server.add(json.dumps({"reasoning": "all three", "goals": goals}))
+    result = invoke("run", "--example", "polishing", "--planner", "goal", "--model", "scripted",
+                    "--base-url", llm_server.url, "--solver", "cpsat")  # fmt: skip
+    assert result.exit_code == 0, result.stderr
+    assert "understood:\n  W1: polish, then Conveyor belt\n" in result.stdout
+    assert "planner: goal\n" in result.stdout and "goal reached: 6/6" in result.stdout

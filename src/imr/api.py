@@ -9,7 +9,8 @@ from imr.execution import execute as _execute
 from imr.graph import build_graph
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.llm import LLM
-from imr.pipeline import NoScheduleError, RunOptions, RunResult
+from imr.goals import GoalSpec
+from imr.pipeline import NoScheduleError, RunOptions, RunResult, plan_from_goals
 from imr.pipeline import run as _run
 from imr.plan.models import TaskPlan
 from imr.planners import PlanResult, get_planner
@@ -22,8 +23,14 @@ from imr.solvers import SolveResult, SolverOptions, solve
 def plan_task(
     scene: Scene, instruction: str, planner: str = "auto", llm: LLM | None = None
 ) -> PlanResult:
-    """H = (O, A, Q) for an instruction, validated against the scene."""
+    """H = (O, A, Q) for an instruction, validated against the scene, and the goals the
+    planner understood (`PlanResult.goals`)."""
     return get_planner(planner, llm).plan(scene, instruction)
+
+
+def plan_goals(scene: Scene, goals: GoalSpec) -> PlanResult:
+    """The plan that reaches `goals` (see `imr.goals`), with no planner and no model."""
+    return plan_from_goals(scene, goals)
 
 
 def schedule(
