@@ -6,10 +6,10 @@ from typing import Any
 
 from imr.execution import ExecutionResult
 from imr.execution import execute as _execute
+from imr.goals import GoalSpec
 from imr.graph import build_graph
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.llm import LLM
-from imr.goals import GoalSpec
 from imr.pipeline import NoScheduleError, RunOptions, RunResult, plan_from_goals
 from imr.pipeline import run as _run
 from imr.plan.models import TaskPlan

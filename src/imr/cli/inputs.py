@@ -45,7 +45,9 @@ def validate(
     if goals is not None:
         spec = load_goals(goals)
         compiled = compile_goals(loaded, spec, str(goals))
-        out.print(f"ok: {goals}: {len(spec.goals)} goals, reached by {len(compiled.plan.operations)} operations")
+        out.print(
+            f"ok: {goals}: {len(spec.goals)} goals, reached by {len(compiled.plan.operations)} operations"
+        )
 
 
 @app.command()
