@@ -43,23 +43,7 @@ def compile_goals(scene: Scene, spec: GoalSpec, source: str = "goals") -> Compil
     problems = goal_problems(scene, spec)
     if problems:
         raise GoalsError(source, problems)
-    router = Router(scene, fixed=frozenset(g.workpiece for g in spec.goals if g.stays))
-    failed: set[int] = set()
-    for index, intent in _intents(scene, spec):
-        if index in failed:
-            continue
-        try:
-            router.step(intent)
-        except InstructionError as exc:
-            failed.add(index)
-            problems.append(Problem(f"goals[{index}]", str(exc)))
-    if not problems:
-        try:
-            routes = router.finish()
-        except InstructionError as exc:
-            problems.append(Problem("goals", str(exc)))
-    if problems:
-        raise GoalsError(source, problems)
+    routes = _route(scene, spec, source)
     if not any(routes.steps.values()):
         done = "; ".join(routes.notes) or "every goal already holds"
         raise GoalsError(source, [Problem("goals", f"nothing to do: {done}")])
@@ -72,6 +56,28 @@ def compile_goals(scene: Scene, spec: GoalSpec, source: str = "goals") -> Compil
         raise GoalsError(source, problems)
     _verify(scene, spec, plan)
     return Compiled(plan, tuple(dict.fromkeys(routes.notes)))
+
+
+def _route(scene: Scene, spec: GoalSpec, source: str) -> Routes:
+    """Every goal through the router; each goal that fails is reported once, at its place,
+    and the others are still routed, so that all the problems show at once."""
+    router = Router(scene, fixed=frozenset(g.workpiece for g in spec.goals if g.stays))
+    problems: list[Problem] = []
+    failed: set[int] = set()
+    for index, intent in _intents(scene, spec):
+        if index in failed:
+            continue
+        try:
+            router.step(intent)
+        except InstructionError as exc:
+            failed.add(index)
+            problems.append(Problem(f"goals[{index}]", str(exc)))
+    if problems:
+        raise GoalsError(source, problems)
+    try:
+        return router.finish()
+    except InstructionError as exc:
+        raise GoalsError(source, [Problem("goals", str(exc))]) from None
 
 
 def _intents(scene: Scene, spec: GoalSpec) -> list[tuple[int, Intent]]:
