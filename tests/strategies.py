@@ -76,6 +76,7 @@ def cells(draw: st.DrawFn, max_ops: int = 6) -> tuple[Scene, TaskPlan]:
             "id": f"R{r + 1}",
             "devices": sorted(
                 set(draw(st.lists(st.sampled_from(list(TOOL.values())), max_size=2)))
+                | {"handheld_camera"}  # these cells are about scheduling, not sight
             ),
             "workspace": sorted(set(draw(st.lists(st.sampled_from(MACHINES), max_size=4)))),
         }
@@ -225,3 +226,20 @@ def goal_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
             goal["onto"] = base
         goals.append(goal)
     return scene, {"goals": goals}
+
+
+@st.composite
+def sighted_goal_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
+    """`goal_cells` with every way of seeing a part varied: handheld cameras on some
+    robots, mounted cameras, taught pick points and taught paths on some machines."""
+    scene, goals = draw(goal_cells())
+    data = scene.model_dump(mode="json")
+    for robot in data["robots"]:
+        if not draw(st.booleans()):
+            robot["devices"] = [d for d in robot["devices"] if d != "handheld_camera"]
+    for machine in data["machines"]:
+        machine["mounted_camera"] = draw(st.booleans())
+        machine["taught_pick"] = draw(st.booleans())
+        hosted = [op for op in machine["operations"] if op != "transport"]
+        machine["taught_paths"] = [op for op in hosted if draw(st.booleans())]
+    return Scene.model_validate(data), goals

@@ -77,9 +77,12 @@ def _branches(dataset: Dataset) -> set[int]:
 
 
 def test_every_device_and_camera_variant_is_exercised() -> None:
-    """Every node of the process tree lies on some task's branch: both cameras, both
-    grippers, both assembly tools, every operation type."""
-    assert _branches(DATASET) == {n.index for n in default_tree().nodes}
+    """Every camera node of the process tree lies on some task's branch: both cameras,
+    both grippers, both assembly tools, every operation type. (The paper's cells all have
+    cameras; the taught-point branches are exercised by the camera-less example and by
+    tests/test_perception.py.)"""
+    camera = {n.index for n in default_tree().nodes if "taught_" not in n.condition}
+    assert _branches(DATASET) == camera
 
 
 def test_shared_machines_and_small_capacities_occur() -> None:

@@ -146,11 +146,12 @@ def test_schema_of_something_else_is_a_usage_error(invoke: Any) -> None:
     assert result.exit_code == 2
 
 
-def test_examples_lists_polishing(invoke: Any) -> None:
+def test_examples_lists_the_bundled_cells(invoke: Any) -> None:
     result = invoke("examples")
     assert result.exit_code == 0, result.output
     assert plain(result.stdout).splitlines() == [
-        "polishing: Polish all workpieces and place them on the conveyor belt."
+        "fixtured: Polish both pump housings and place them on the conveyor belt.",
+        "polishing: Polish all workpieces and place them on the conveyor belt.",
     ]
 
 
@@ -250,7 +251,7 @@ def test_schedule_unknown_example(invoke: Any) -> None:
     result = invoke("schedule", "--example", "welding")
     assert_no_traceback(result)
     assert result.exit_code == 1
-    assert result.stderr == "error: unknown example 'welding'; choose one of: polishing\n"
+    assert result.stderr == "error: unknown example 'welding'; choose one of: fixtured, polishing\n"
 
 
 def test_schedule_unknown_solver_is_a_usage_error(invoke: Any) -> None:

@@ -293,3 +293,43 @@ def test_the_schema_for_a_scene_lists_only_its_ids() -> None:
     assert schema["$defs"]["WorkpieceGoal"]["required"] == list(goal)  # a model decides each
     assert goals_schema(POLISHING)["$defs"]["WorkpieceGoal"]["required"] == ["workpiece"]
     assert "enum" not in str(goals_schema()["$defs"]["WorkpieceGoal"]["properties"]["workpiece"])
+
+
+def test_a_machine_filled_by_parts_that_never_leave_is_refused_when_planning() -> None:
+    """Found by the end-to-end soak: W1 fills the one-place welding table for the whole
+    plan, so no schedule can bring W2 there; refused in words, not as 'no schedule'."""
+    scene = Scene.model_validate(
+        {
+            "robots": [
+                {
+                    "id": "R1",
+                    "devices": ["handheld_camera", "magnetic_gripper", "welding_gun"],
+                    "workspace": ["Pallet", "Table B"],
+                }
+            ],
+            "machines": [
+                {"id": "Pallet", "kind": "pallet", "workpieces": ["W2"]},
+                {
+                    "id": "Table B",
+                    "kind": "welding_table",
+                    "operations": ["transport", "weld"],
+                    "capacity": 1,
+                    "workpieces": ["W1"],
+                },
+            ],
+            "workpieces": [{"id": "W1", "type": "plate"}, {"id": "W2", "type": "plate"}],
+        }
+    )
+    found = problems(scene, {"workpiece": "W2", "processes": ["weld"], "destination": "Pallet"})
+    assert found == [
+        "goals: 'Table B' holds 1 workpiece, and W1 never leaves it in this plan, so W2 cannot "
+        "be brought there; say where W1 goes first, or use another machine"
+    ]
+    compiled = compile_goals(
+        scene,
+        spec(
+            {"workpiece": "W2", "processes": ["weld"], "destination": "Pallet"},
+            {"workpiece": "W1", "destination": "Pallet"},
+        ),
+    )
+    assert ending(scene, compiled.plan)["W2"] == ("Pallet", {"welded"})

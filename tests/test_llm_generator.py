@@ -170,7 +170,7 @@ def test_cli_tree_synthesize_writes_a_validated_tree(
     )  # fmt: skip
     assert result.exit_code == 0, result.stderr
     assert "Check it by hand" in result.stdout
-    assert json.loads(out.read_text())["start"] == [1, 2]
+    assert json.loads(out.read_text())["start"] == default_tree().start
 
 
 def test_cli_program_with_the_llm_generator(

@@ -135,8 +135,8 @@ def test_capable_robots_and_reasons() -> None:
     assert capable_robots(SCENE, ops["O2"]) == ["Robot 2"]
     assert capable_robots(SCENE, ops["O3"]) == ["Robot 3"]
     robot_1 = SCENE.robots_by_id["Robot 1"]
-    assert why_robot_cannot(robot_1, ops["O1"]) is None
-    assert why_robot_cannot(robot_1, ops["O2"]) == (
+    assert why_robot_cannot(robot_1, ops["O1"], SCENE) is None
+    assert why_robot_cannot(robot_1, ops["O2"], SCENE) == (
         "'Robot 1' carries no polishing_tool, which polish needs"
     )
 

@@ -844,8 +844,10 @@ REFUSALS = [
     (
         "paper",
         "Put all plates on the belt, then polish them.",
-        "'Polishing table 1' holds 2 workpieces, but the plan would leave 3 there (W1, W2, W3); "
-        "say where they go afterwards",
+        "no robot can bring 'W1' from 'Conveyor belt' to 'Polishing table 1': 'Robot 3' cannot "
+        "locate W1 on 'Conveyor belt': it carries no handheld_camera, and 'Conveyor belt' has no "
+        "mounted camera and no taught pick points (taught_pick); add one of them, and no chain "
+        "of machines linked by such robots connects them",
     ),
     (
         "cell",

@@ -39,10 +39,11 @@ def problems(data: dict[str, Any]) -> list[str]:
 
 def test_the_bundled_tree_validates_and_covers_every_variant() -> None:
     tree = default_tree()
-    assert len(list(paths(tree, "transport"))) == 4  # 2 cameras x 2 grippers
-    assert len(list(paths(tree, "assemble"))) == 4  # 2 cameras x 2 tools
+    # (2 cameras + taught points) x 2 grippers, and x 2 tools for assembly
+    assert len(list(paths(tree, "transport"))) == 6
+    assert len(list(paths(tree, "assemble"))) == 6
     for kind in ("polish", "weld", "bevel"):
-        assert len(list(paths(tree, kind))) == 2
+        assert len(list(paths(tree, kind))) == 3  # 2 cameras, or a taught path
 
 
 def test_a_snippet_with_a_syntax_error_is_rejected_with_its_node() -> None:
@@ -76,9 +77,11 @@ def test_an_unreachable_node_is_rejected() -> None:
 
 def test_a_missing_operation_type_is_rejected() -> None:
     data = copy.deepcopy(TREE)
-    data["nodes"] = [n for n in data["nodes"] if n["type"] != "bevel"]
+    bevel = {n["index"] for n in data["nodes"] if n["type"] == "bevel"}
+    data["nodes"] = [n for n in data["nodes"] if n["index"] not in bevel]
+    data["start"] = [i for i in data["start"] if i not in bevel]
     for n in data["nodes"]:
-        n["next"] = [i for i in n["next"] if i not in (12, 13)]
+        n["next"] = [i for i in n["next"] if i not in bevel]
     assert "tree: no complete path for bevel operations" in problems(data)
 
 
@@ -159,7 +162,8 @@ def test_no_fitting_branch_names_the_operation_and_the_nodes() -> None:
     assert str(info.value) == (
         "no branch of the process tree fits O7 (x): after Start, none of node 1 (not robot "
         "carries handheld_camera and machine_1 has mounted_camera), node 2 (robot carries "
-        "handheld_camera) holds"
+        "handheld_camera), node 18 (not robot carries handheld_camera and not machine_1 has "
+        "mounted_camera and machine_1 has taught_pick) holds"
     )
 
 
@@ -175,7 +179,7 @@ def test_cli_validate_show_and_dot(tmp_path: Path) -> None:
     from typer.testing import CliRunner
 
     runner = CliRunner()
-    assert "17 nodes" in runner.invoke(app, ["tree", "validate"]).stdout
+    assert "22 nodes" in runner.invoke(app, ["tree", "validate"]).stdout
     dot = tmp_path / "t.dot"
     shown = runner.invoke(app, ["tree", "show", "--snippets", "--dot", str(dot)])
     assert shown.exit_code == 0 and "Node 16" in shown.stdout and "polish_along" in shown.stdout

@@ -13,8 +13,8 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
+from imr.plan.capability import capable_robots
 from imr.plan.models import Allocation, Operation, Precedence, TaskPlan
-from imr.plan.validate import capable_robots
 from imr.scene.models import Machine, Robot, Scene, Workpiece
 from imr.vocabulary import Device, MachineKind, OperationType
 
@@ -62,14 +62,18 @@ def _robots(spec: LineSpec, line: list[Machine]) -> list[Robot]:
             robots.append(
                 Robot(
                     id=f"Worker {k + 1}{suffix}",
-                    devices=[_STATIONS[k % 3][2]],
+                    devices=[_STATIONS[k % 3][2], Device.HANDHELD_CAMERA],
                     workspace=[line[k + 1].id],
                 )
             )
     for i in range(len(line) - 1):
         window = [m.id for m in line[i : i + 3]]
         robots.append(
-            Robot(id=f"Carrier {i + 1}", devices=[Device.MAGNETIC_GRIPPER], workspace=window)
+            Robot(
+                id=f"Carrier {i + 1}",
+                devices=[Device.MAGNETIC_GRIPPER, Device.HANDHELD_CAMERA],
+                workspace=window,
+            )
         )
     return robots
 

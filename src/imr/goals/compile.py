@@ -23,9 +23,10 @@ from imr.goals.intents import Intent
 from imr.goals.models import GoalSpec, WorkpieceGoal
 from imr.goals.paths import why_nobody
 from imr.goals.route import Router, Routes
+from imr.plan.capability import capable_robots
 from imr.plan.effects import plan_effects
 from imr.plan.models import Operation, Precedence, TaskPlan
-from imr.plan.validate import capable_robots, check_plan
+from imr.plan.validate import check_plan
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 

@@ -19,7 +19,7 @@ from imr.errors import InstructionError
 from imr.goals.intents import Intent
 from imr.goals.joins import check_capacity, joined, related
 from imr.goals.paths import MachineGraph, able, probe, why_nobody
-from imr.goals.text import names
+from imr.goals.text import listing, names
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
@@ -85,6 +85,7 @@ class Router:
                 "destination (for example 'to the conveyor belt')"
             )
         check_capacity(self.scene, self.loc)
+        self._check_blocked()
         for op, machines in self.spread.items():
             if len(machines) > 1:
                 parts = [f"{m} ({', '.join(w)})" for m, w in machines.items()]
@@ -93,6 +94,29 @@ class Router:
                     "parallel"
                 )
         return Routes(self.steps, self.seen, self.notes)
+
+    def _check_blocked(self) -> None:
+        """Refuse a visit to a machine that workpieces which never move fill for the whole
+        plan: no schedule can make room there."""
+        moved = {wp for wp, steps in self.steps.items() if any(s.op is T for s in steps)}
+        for m in self.scene.machines:
+            if m.capacity is None:
+                continue
+            staying = [
+                w for w, at in self.scene.initial_location.items() if at == m.id and w not in moved
+            ]
+            visitors = [
+                w for w, steps in self.steps.items() if any(s.machine_2 == m.id for s in steps)
+            ]
+            if len(staying) >= m.capacity and visitors:
+                they = listing(staying)
+                verb = "never leaves" if len(staying) == 1 else "never leave"
+                room = f"{m.capacity} workpiece{'s' if m.capacity > 1 else ''}"
+                raise InstructionError(
+                    f"'{m.id}' holds {room}, and {they} {verb} it in this plan, so "
+                    f"{visitors[0]} cannot be brought there; say where {staying[0]} goes "
+                    "first, or use another machine"
+                )
 
     def _see(self, wp: str) -> None:
         if wp not in self.seen:

@@ -24,8 +24,8 @@ from imr.graph.model import (
     Resources,
     Stay,
 )
+from imr.plan.capability import capable_robots
 from imr.plan.models import TaskPlan
-from imr.plan.validate import capable_robots
 from imr.scene.models import Scene
 
 

@@ -7,8 +7,9 @@ from typing import Any
 
 from imr.errors import PlanError
 from imr.jsonio import parse_model, read_json
+from imr.plan.capability import capable_robots, why_robot_cannot
 from imr.plan.models import Allocation, Operation, Precedence, TaskPlan
-from imr.plan.validate import capable_robots, check_plan, why_robot_cannot
+from imr.plan.validate import check_plan
 from imr.scene.models import Scene
 
 

@@ -10,27 +10,10 @@ from collections import Counter
 from collections.abc import Iterable
 
 from imr.errors import Problem
+from imr.plan.capability import capable_robots, why_robot_cannot
 from imr.plan.models import Operation, TaskPlan
-from imr.scene.models import Robot, Scene
-from imr.vocabulary import REQUIRED_DEVICES, OperationType
-
-
-def why_robot_cannot(robot: Robot, op: Operation) -> str | None:
-    """Why `robot` cannot do `op`, or None when it can (reach every machine, carry a device)."""
-    for machine in op.machines:
-        if not robot.reaches(machine):
-            reach = ", ".join(repr(m) for m in robot.workspace) or "nothing"
-            return f"{robot.id!r} cannot reach {machine!r} (its workspace: {reach})"
-    needed = REQUIRED_DEVICES[op.type]
-    if not needed.intersection(robot.devices):
-        names = " or ".join(sorted(d.value for d in needed))
-        return f"{robot.id!r} carries no {names}, which {op.type.value} needs"
-    return None
-
-
-def capable_robots(scene: Scene, op: Operation) -> list[str]:
-    """Ids of the robots that can do `op`, in scene order."""
-    return [r.id for r in scene.robots if why_robot_cannot(r, op) is None]
+from imr.scene.models import Scene
+from imr.vocabulary import OperationType
 
 
 def _operation_problems(scene: Scene, plan: TaskPlan) -> Iterable[Problem]:
@@ -77,7 +60,7 @@ def _allocation_problems(scene: Scene, plan: TaskPlan, flexible: bool) -> Iterab
             yield Problem(f"{at}.robot", f"unknown robot {alloc.robot!r}")
         elif op is None or not _resolvable(scene, op):
             continue  # the operation's own problems are reported at the operation
-        elif (why := why_robot_cannot(robot, op)) is not None:
+        elif (why := why_robot_cannot(robot, op, scene)) is not None:
             capable = ", ".join(repr(r) for r in capable_robots(scene, op)) or "none"
             yield Problem(at, f"{alloc.operation}: {why}; robots that can: {capable}")
     for i, op in enumerate(plan.operations):
@@ -153,10 +136,10 @@ def _location_problems(scene: Scene, plan: TaskPlan) -> Iterable[Problem]:
 
 def check_plan(scene: Scene, plan: TaskPlan, *, flexible: bool = False) -> list[Problem]:
     """Every problem of `plan` against `scene`. With `flexible`, allocations may be partial."""
-    problems: list[Problem] = []
-    problems += _operation_problems(scene, plan)
-    problems += _allocation_problems(scene, plan, flexible)
-    problems += _precedence_problems(scene, plan)
-    if not problems:
+    operations = list(_operation_problems(scene, plan))
+    allocations = list(_allocation_problems(scene, plan, flexible))
+    order = list(_precedence_problems(scene, plan))
+    problems = [*operations, *allocations, *order]
+    if not operations and not order:  # where a workpiece is: followed only in a sound plan
         problems += _location_problems(scene, plan)
     return problems

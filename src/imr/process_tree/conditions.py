@@ -3,7 +3,7 @@
 A condition is `always`, or clauses joined by `and`, each optionally preceded by `not`:
 
     robot carries <device>              e.g. robot carries handheld_camera
-    machine_1 has mounted_camera        (or machine_2)
+    machine_1 has mounted_camera        (or machine_2; also taught_pick, taught_polish, ...)
     workpiece has assemble_onto
 
 They are checked against the operation's robot, machines and workpiece.
@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from imr.scene.models import Machine, Robot, Workpiece
-from imr.vocabulary import Device
+from imr.vocabulary import RESULT_STATE, Device
 
 
 class ConditionError(ValueError):
@@ -45,16 +45,29 @@ class Clause:
         if self.subject == "workpiece":
             return ctx.workpiece.assemble_onto is not None
         machine = ctx.machine_1 if self.subject == "machine_1" else ctx.machine_2
-        return machine is not None and machine.mounted_camera
+        if machine is None:
+            return False
+        if self.obj == "mounted_camera":
+            return machine.mounted_camera
+        if self.obj == "taught_pick":
+            return machine.taught_pick
+        return self.obj.removeprefix("taught_") in {op.value for op in machine.taught_paths}
 
     def __str__(self) -> str:
         return f"{'not ' if self.negated else ''}{self.subject} {self.verb} {self.obj}"
 
 
+#: What a machine can have: a camera, taught pick points, a taught path per process.
+MACHINE_FEATURES = {
+    "mounted_camera",
+    "taught_pick",
+    *(f"taught_{op.value}" for op in RESULT_STATE),
+}
+
 _FORMS = {
     ("robot", "carries"): {d.value for d in Device},
-    ("machine_1", "has"): {"mounted_camera"},
-    ("machine_2", "has"): {"mounted_camera"},
+    ("machine_1", "has"): MACHINE_FEATURES,
+    ("machine_2", "has"): MACHINE_FEATURES,
     ("workpiece", "has"): {"assemble_onto"},
 }
 
@@ -72,8 +85,9 @@ def parse_condition(text: str) -> tuple[Clause, ...]:
         if len(words) != 3 or (words[0], words[1]) not in _FORMS:
             raise ConditionError(
                 f"cannot read {part!r}: use 'robot carries DEVICE', 'machine_1 has "
-                "mounted_camera', 'machine_2 has mounted_camera' or 'workpiece has "
-                "assemble_onto', joined by 'and', each optionally after 'not'"
+                "FEATURE', 'machine_2 has FEATURE' (mounted_camera, taught_pick, "
+                "taught_PROCESS) or 'workpiece has assemble_onto', joined by 'and', each "
+                "optionally after 'not'"
             )
         allowed = _FORMS[words[0], words[1]]
         if words[2] not in allowed:

@@ -7,6 +7,7 @@ from collections.abc import Iterable, Sequence
 
 from imr.errors import Problem
 from imr.scene.models import Scene
+from imr.vocabulary import OperationType
 
 
 def _duplicates(section: str, ids: Sequence[str]) -> Iterable[Problem]:
@@ -103,6 +104,18 @@ def _assembly_references(scene: Scene) -> Iterable[Problem]:
             )
 
 
+def _taught_paths(scene: Scene) -> Iterable[Problem]:
+    for i, machine in enumerate(scene.machines):
+        for j, op in enumerate(machine.taught_paths):
+            where = f"machines[{i}].taught_paths[{j}]"
+            if op is OperationType.TRANSPORT:
+                yield Problem(where, "transport has no taught path; use taught_pick for picking")
+            elif not machine.hosts(op):
+                yield Problem(
+                    where, f"{machine.id!r} does not host {op.value}; add it to operations"
+                )
+
+
 def check_scene(scene: Scene) -> list[Problem]:
     """Every referential problem of `scene`, in document order within each check."""
     problems: list[Problem] = []
@@ -114,4 +127,5 @@ def check_scene(scene: Scene) -> list[Problem]:
     problems += _placements(scene)
     problems += _capacities(scene)
     problems += _assembly_references(scene)
+    problems += _taught_paths(scene)
     return problems

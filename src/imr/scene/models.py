@@ -89,6 +89,16 @@ class Machine(Strict):
         "unlimited for pallets, conveyor belts and bins, 1 for every other kind.",
     )
     mounted_camera: bool = Field(default=False, description="A camera is mounted above it.")
+    taught_pick: bool = Field(
+        default=False,
+        description="Parts on it sit at known positions (nests, locating pins, a tray), so a "
+        "robot picks them at taught points, without a camera.",
+    )
+    taught_paths: list[OperationType] = Field(
+        default_factory=list,
+        description="Processes whose tool path is taught on this machine (polish, weld, bevel, "
+        "assemble; the fixture holds the part), so they run without a camera.",
+    )
     workpieces: list[Id] = Field(
         default_factory=list, description="Ids of the workpieces on it at the start."
     )

@@ -24,6 +24,8 @@ from imr.skills.perception import (
     detect_boundary,
     detect_object,
     detect_weld_seam,
+    taught_path,
+    taught_point,
 )
 from imr.skills.processing import bevel_along_edge, insert_part, polish_along, weld_along_seam
 
@@ -45,6 +47,8 @@ SKILLS: dict[str, Callable[..., Any]] = {
         bevel_along_edge,
         compute_assembly_pose,
         insert_part,
+        taught_point,
+        taught_path,
     )
 }
 
@@ -79,6 +83,8 @@ SKILL_SUMMARIES: dict[str, str] = {
     "bevel_along_edge": "bevel_along_edge(robot, edge): bevel (beveling tool on, robot at the edge)",
     "compute_assembly_pose": "compute_assembly_pose(robot, workpiece) -> where a detected part goes on its base (move to it first)",
     "insert_part": "insert_part(robot, pose): insert the part (screwdriver or assembly tool on, robot at the pose)",
+    "taught_point": "taught_point(robot, machine, workpiece_name) -> the taught picking point of a workpiece in a fixed nest (machines with taught_pick; no camera)",
+    "taught_path": "taught_path(robot, machine, workpiece_name, process) -> the taught trajectory, seam, edge or assembly pose of process on machine (machines with that process in taught_paths; no camera; move to it first)",
 }
 
 assert set(SKILL_SUMMARIES) == set(SKILLS), "every skill needs a summary for prompts"

@@ -51,8 +51,8 @@ from imr.bench.methods.staged import (
 )
 from imr.llm import LLM, Message
 from imr.llm.prompts import render_prompt
+from imr.plan.capability import capable_robots
 from imr.plan.models import Allocation, Operation, TaskPlan
-from imr.plan.validate import capable_robots
 from imr.scene.models import Scene, Strict
 from imr.schedules import Schedule, Slot
 
