@@ -29,7 +29,7 @@ from imr.goals import parse_goals
 from imr.pipeline import RunOptions, run
 from imr.plan.effects import plan_effects
 from imr.scene import Scene
-from tests.strategies import sighted_goal_cells
+from tests.strategies import random_cells
 
 RESULTS = Path(__file__).parent / "results"
 
@@ -79,7 +79,7 @@ def main() -> None:
 
     @settings(max_examples=args.cases, deadline=None, database=None,
               suppress_health_check=list(HealthCheck))  # fmt: skip
-    @given(sighted_goal_cells())
+    @given(random_cells())
     def soak(case: tuple[Scene, dict[str, Any]]) -> None:
         one_case(*case, tally, failures)
 

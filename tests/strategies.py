@@ -243,3 +243,83 @@ def sighted_goal_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
         hosted = [op for op in machine["operations"] if op != "transport"]
         machine["taught_paths"] = [op for op in hosted if draw(st.booleans())]
     return Scene.model_validate(data), goals
+
+
+PROCESSES = ["polish", "weld", "bevel", "assemble"]
+GRIPPERS = ["magnetic_gripper", "vacuum_gripper"]
+TOOLS = ["polishing_tool", "welding_gun", "beveling_tool", "screwdriver", "assembly_tool"]
+
+
+@st.composite
+def random_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
+    """A random valid cell and random goals for it: 1 to 7 robots with any grippers, tools
+    and cameras; a pallet, a belt, a buffer and 1 to 3 stations hosting any processes,
+    with capacities 1 to 3, mounted cameras, taught pick points and paths or none; robots
+    that reach overlapping windows of the line (so moves need hand-overs); parts joined
+    onto bases; goals with processes in any order, destinations, parts that stay."""
+    stations = draw(st.integers(1, 3))
+    line = ["Pallet", "Buffer", *[f"Station {i + 1}" for i in range(stations)], "Belt"]
+    machines: list[dict[str, Any]] = []
+    for mid in line:
+        hosted = (
+            []
+            if mid in ("Pallet", "Buffer", "Belt")
+            else draw(st.lists(st.sampled_from(PROCESSES), min_size=1, unique=True))
+        )
+        machines.append(
+            {
+                "id": mid,
+                "kind": {"Pallet": "pallet", "Belt": "conveyor_belt"}.get(mid, "other"),
+                "operations": ["transport", *hosted],
+                "capacity": None if mid in ("Pallet", "Belt") else draw(st.integers(1, 3)),
+                "mounted_camera": draw(st.booleans()),
+                "taught_pick": draw(st.booleans()),
+                "taught_paths": [p for p in hosted if draw(st.booleans())],
+            }
+        )
+    n_wp = draw(st.integers(1, 4))
+    wps = [f"W{i + 1}" for i in range(n_wp)]
+    machines[0]["workpieces"] = wps
+    workpieces: list[dict[str, Any]] = [{"id": w, "type": "part"} for w in wps]
+    for i in range(1, n_wp):
+        if draw(st.integers(0, 2)) == 0:
+            workpieces[i]["assemble_onto"] = wps[draw(st.integers(0, i - 1))]
+    robots: list[dict[str, Any]] = []
+
+    def sight(devices: set[str]) -> list[str]:
+        return sorted(devices | ({"handheld_camera"} if draw(st.booleans()) else set()))
+
+    for i in range(len(line) - 1):  # carriers, mostly one per pair of neighbours
+        if draw(st.integers(0, 5)) > 0:
+            grip = {draw(st.sampled_from(GRIPPERS))}
+            robots.append({"devices": sight(grip), "workspace": line[i : i + 2]})
+    tool_for = {
+        "polish": ["polishing_tool"],
+        "weld": ["welding_gun"],
+        "bevel": ["beveling_tool"],
+        "assemble": ["screwdriver", "assembly_tool"],
+    }
+    for m in machines:  # one worker per station, mostly with the tools its processes need
+        hosted = [op for op in m["operations"] if op != "transport"]
+        tools = {draw(st.sampled_from(tool_for[op])) for op in hosted if draw(st.integers(0, 4))}
+        if tools:
+            robots.append({"devices": sight(tools), "workspace": [m["id"]]})
+    if not robots or draw(st.booleans()):  # and someone anywhere, with anything
+        start = draw(st.integers(0, len(line) - 1))
+        devices = set(draw(st.lists(st.sampled_from([*GRIPPERS, *TOOLS]), max_size=3)))
+        robots.append({"devices": sight(devices), "workspace": line[start : start + 3]})
+    robots = [{"id": f"R{i + 1}", **r} for i, r in enumerate(robots[:7])]
+    scene = Scene.model_validate({"robots": robots, "machines": machines, "workpieces": workpieces})
+    assert not check_scene(scene), check_scene(scene)
+    goals = []
+    for wp in draw(st.lists(st.sampled_from(wps), min_size=1, max_size=n_wp, unique=True)):
+        kinds = draw(st.lists(st.sampled_from(PROCESSES), max_size=2, unique=True))
+        if scene.workpieces_by_id[wp].assemble_onto is None:
+            kinds = [k for k in kinds if k != "assemble"]
+        goal: dict[str, Any] = {"workpiece": wp, "processes": kinds}
+        goal["destination"] = draw(st.sampled_from([None, None, *line]))
+        goal["stays"] = goal["destination"] is None and not kinds and draw(st.booleans())
+        if not kinds and goal["destination"] is None and not goal["stays"]:
+            goal["destination"] = "Belt"
+        goals.append(goal)
+    return scene, {"goals": goals}

@@ -330,3 +330,33 @@ def test_the_goal_planner_runs_the_main_job_and_says_what_the_model_understood(
     assert result.exit_code == 0, result.stderr
     assert "understood:\n  W1: polish, then Conveyor belt\n" in result.stdout
     assert "planner: goal\n" in result.stdout and "goal reached: 6/6" in result.stdout
+
+
+def test_when_fifo_gets_stuck_cpsat_takes_over_outside_the_bench() -> None:
+    """W2 must pass through the one-place buffer where W1 is to end: FIFO moves W1 in
+    first and is stuck; the plan has a schedule (W2 through first), which CP-SAT finds."""
+    from imr.goals import parse_goals
+    from imr.scene import Scene
+
+    scene = Scene.model_validate(
+        {
+            "robots": [
+                {"id": "R1", "devices": ["magnetic_gripper"], "workspace": ["Pallet", "Buffer"]},
+                {"id": "R2", "devices": ["magnetic_gripper"], "workspace": ["Buffer", "Station"]},
+            ],
+            "machines": [
+                {"id": "Pallet", "kind": "pallet", "taught_pick": True, "workpieces": ["W1", "W2"]},
+                {"id": "Buffer", "kind": "other", "capacity": 1, "mounted_camera": True},
+                {"id": "Station", "kind": "other", "capacity": 1},
+            ],
+            "workpieces": [{"id": "W1", "type": "part"}, {"id": "W2", "type": "part"}],
+        }
+    )
+    goals = parse_goals([{"workpiece": "W1", "destination": "Buffer"},
+                         {"workpiece": "W2", "destination": "Station"}])  # fmt: skip
+    strict = run(scene, "", RunOptions(solver="fifo", goals=goals, fallback=False))
+    assert strict.failed_stage == "schedule" and "FIFO is stuck" in str(strict.error)
+    helped = run(scene, "", RunOptions(solver="fifo", goals=goals))
+    assert helped.ok, helped.error
+    assert helped.schedule_note is not None and helped.schedule_note.startswith("fifo got stuck")
+    assert helped.summary()["schedule_note"] == helped.schedule_note

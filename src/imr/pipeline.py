@@ -22,7 +22,7 @@ from imr.planners import PlanResult, get_planner
 from imr.process_tree import ProcessTree
 from imr.programs.generators import GenerationInputs, generate
 from imr.scene.models import Scene
-from imr.solvers import SolveResult, SolverOptions, solve
+from imr.solvers import SolveResult, SolverOptions, SolveStatus, solve
 
 STAGES = ("plan", "graph", "schedule", "program", "execute")
 
@@ -43,6 +43,7 @@ class RunOptions:
     repair_rounds: int = 2
     goals: GoalSpec | None = None  # plan from these goals instead of an instruction
     goals_source: str = "goals"  # where they came from, for messages
+    fallback: bool = True  # a heuristic that gets stuck hands over to CP-SAT (not in the bench)
 
 
 @dataclass
@@ -57,6 +58,7 @@ class RunResult:
     program: str | None = None
     execution: ExecutionResult | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    schedule_note: str | None = None  # e.g. that FIFO got stuck and CP-SAT took over
     error: ImrError | None = None  # why the run stopped early, if it did
     failed_stage: str | None = None
 
@@ -112,6 +114,7 @@ class RunResult:
             "operations": len(self.planned.plan.operations) if self.planned else 0,
             "makespan": self.solved.makespan if self.solved else None,
             "schedule_status": self.solved.status.value if self.solved else None,
+            "schedule_note": self.schedule_note,
             "executable": bool(self.execution and self.execution.executable),
             "goal": self.goal,
             "reached": self.reached,
@@ -163,6 +166,22 @@ def run(
     return result
 
 
+def _schedule(graph: DisjunctiveGraph, opts: RunOptions) -> tuple[SolveResult, str | None]:
+    """The chosen solver's schedule. A heuristic can get stuck on a plan that has a
+    schedule (FIFO moves a part into the one place another part must pass through); then,
+    with `fallback`, CP-SAT searches, and either finds one or proves there is none."""
+    limits = SolverOptions(opts.time_limit, opts.workers)
+    solved = solve(graph, opts.solver, limits)
+    if solved.schedule is not None or solved.status is not SolveStatus.UNKNOWN:
+        return solved, None
+    if not opts.fallback or opts.solver == "cpsat":
+        return solved, None
+    exact = solve(graph, "cpsat", limits)
+    if exact.schedule is None:
+        return exact, None
+    return exact, f"{opts.solver} got stuck ({solved.message}); CP-SAT found this schedule"
+
+
 def _run_stages(result: RunResult, progress: Progress | None) -> None:
     scene, instruction, opts = result.scene, result.instruction, result.options
     with _stage(result, "plan", progress):
@@ -174,9 +193,7 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
     with _stage(result, "graph", progress):
         result.graph = build_graph(scene, result.planned.plan)
     with _stage(result, "schedule", progress):
-        result.solved = solve(
-            result.graph, opts.solver, SolverOptions(opts.time_limit, opts.workers)
-        )
+        result.solved, result.schedule_note = _schedule(result.graph, opts)
         if result.solved.schedule is None:
             raise NoScheduleError(
                 f"no schedule for the plan ({result.solved.status.value}): {result.solved.message}"

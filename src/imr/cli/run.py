@@ -61,6 +61,8 @@ def _outcome(result: RunResult) -> None:
     if result.solved is not None and result.solved.schedule is not None:
         how = f"{s['schedule_status']}, {result.options.solver}"
         out.print(f"schedule: makespan {s['makespan']} steps ({how})")
+        if result.schedule_note:
+            out.print(f"  note: {result.schedule_note}", markup=False)
     if result.execution is not None:
         out.print(f"executable: {'yes' if result.execution.executable else 'no'}")
         missed = f"; missed: {'; '.join(result.missed)}" if result.missed else ""

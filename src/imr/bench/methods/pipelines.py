@@ -25,8 +25,12 @@ class PipelineMethod:
     uses_llm: bool
 
     def run(self, task: BenchTask, scene: Scene, llm: LLM | None) -> MethodRun:
-        options = RunOptions(
-            planner=self.planner, solver=self.solver, generator=self.generator, llm=llm
+        options = RunOptions(  # the bench scores each solver as it is: no fallback
+            planner=self.planner,
+            solver=self.solver,
+            generator=self.generator,
+            llm=llm,
+            fallback=False,
         )
         return MethodRun.from_pipeline(run(scene, task.instruction, options))
 
