@@ -42,6 +42,13 @@ def reason_kind(error: GoalsError) -> str:
     return " ".join(message.split())
 
 
+def _case(scene: Scene, data: dict[str, Any]) -> str:
+    """The failing case as JSON, ready to become a file in tests/data/e2e/."""
+    return json.dumps(
+        {"scene": scene.model_dump(mode="json", exclude_defaults=True), "goals": data}
+    )
+
+
 def one_case(scene: Scene, data: dict[str, Any], tally: Counter[str], failures: list[str]) -> None:
     goals = parse_goals(data)
     for solver in ("fifo", "cpsat"):
@@ -55,14 +62,16 @@ def one_case(scene: Scene, data: dict[str, Any], tally: Counter[str], failures: 
             if result.failed_stage == "plan" and isinstance(result.error, GoalsError):
                 tally[f"refused: {reason_kind(result.error)}"] += 1
             else:
-                failures.append(f"{solver}: {result.failed_stage}: {result.error}\n{data}")
+                failures.append(
+                    f"{solver}: {result.failed_stage}: {result.error}\n{_case(scene, data)}"
+                )
                 tally["late failure"] += 1
             return
         status = set(result.execution.status) if result.execution is not None else set()
         reached = result.execution is not None and result.execution.executable
         expected = set(plan_effects(scene, result.planned.plan)) if result.planned else set()
         if not reached or status != expected or result.missed:
-            failures.append(f"{solver}: wrong end state\n{data}")
+            failures.append(f"{solver}: wrong end state\n{_case(scene, data)}")
             tally["wrong end state"] += 1
             return
     tally["reached"] += 1
