@@ -10,7 +10,7 @@ from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from typing import Any
 
-from imr.errors import ImrError
+from imr.errors import GoalsError, ImrError, InstructionError, Problem
 from imr.execution import ExecutionResult, execute
 from imr.goals import GoalSpec, compile_goals, describe
 from imr.graph import DisjunctiveGraph, build_graph
@@ -166,6 +166,27 @@ def run(
     return result
 
 
+def _check_schedulable(scene: Scene, plan: TaskPlan, opts: RunOptions) -> None:
+    """A plan the planner routed is accepted only if some order of its operations fits
+    the machines' capacities: parts that must pass through one-place machines can block
+    each other in every order, which no per-workpiece check sees. CP-SAT decides it in a
+    moment for cells of this size; a plan it cannot decide in time goes on."""
+    verdict = solve(build_graph(scene, plan), "cpsat", SolverOptions(2.0, 1))
+    if verdict.status is not SolveStatus.INFEASIBLE:
+        return
+    tight = [m.id for m in scene.machines if m.capacity is not None
+             and any(op.machine_2 == m.id for op in plan.operations)]  # fmt: skip
+    where = ", ".join(f"'{m}'" for m in tight) or "the machines"
+    message = (
+        f"no order of the plan's operations fits the machines: the parts would block each "
+        f"other on {where}, whatever the order; give some of them another place to end, or a "
+        "machine more room"
+    )
+    if opts.goals is not None:
+        raise GoalsError(opts.goals_source, [Problem("goals", message)])
+    raise InstructionError(message)
+
+
 def _schedule(graph: DisjunctiveGraph, opts: RunOptions) -> tuple[SolveResult, str | None]:
     """The chosen solver's schedule. A heuristic can get stuck on a plan that has a
     schedule (FIFO moves a part into the one place another part must pass through); then,
@@ -190,6 +211,8 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
         else:
             planner = get_planner(opts.planner, opts.llm, opts.repair_rounds)
             result.planned = planner.plan(scene, instruction)
+        if result.planned.flexible:
+            _check_schedulable(scene, result.planned.plan, opts)
     with _stage(result, "graph", progress):
         result.graph = build_graph(scene, result.planned.plan)
     with _stage(result, "schedule", progress):
