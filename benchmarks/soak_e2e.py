@@ -36,7 +36,7 @@ RESULTS = Path(__file__).parent / "results"
 
 def reason_kind(error: GoalsError) -> str:
     """The refusal's first problem without its ids and details, so that reasons group."""
-    message = re.sub(r"'[^']*'|\bW\d+\b", "_", error.problems[0].message)
+    message = re.sub(r"(?<![A-Za-z])'[^']*'|\bW\d+\b", "_", error.problems[0].message)
     for cut in (" (", ";", ":"):
         message = message.split(cut)[0]
     return " ".join(message.split())
