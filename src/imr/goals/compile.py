@@ -83,14 +83,7 @@ def _route(scene: Scene, spec: GoalSpec, source: str) -> Routes:
 
 def _intents(scene: Scene, spec: GoalSpec) -> list[tuple[int, Intent]]:
     """Processes (bases before the parts joined onto them), then destinations."""
-
-    def depth(wp: str) -> int:
-        wps, d = scene.workpieces_by_id, 0
-        while (up := wps[wp].assemble_onto) is not None and d < len(wps):
-            wp, d = up, d + 1
-        return d
-
-    ordered = sorted(enumerate(spec.goals), key=lambda ig: depth(ig[1].workpiece))
+    ordered = sorted(enumerate(spec.goals), key=lambda ig: _depth(scene, ig[1].workpiece))
     out = [(i, intent) for i, goal in ordered for intent in _processes(goal)]
     for i, goal in enumerate(spec.goals):
         if goal.destination is not None:
@@ -116,6 +109,14 @@ def _processes(goal: WorkpieceGoal) -> list[Intent]:
     ]
 
 
+def _depth(scene: Scene, wp: str) -> int:
+    """How many bases down `wp` sits (0 for a workpiece joined onto nothing)."""
+    wps, d = scene.workpieces_by_id, 0
+    while (up := wps[wp].assemble_onto) is not None and d < len(wps):
+        wp, d = up, d + 1
+    return d
+
+
 def workpiece_order(scene: Scene, routes: Routes) -> list[str]:
     """Workpieces joined by assemble_onto stay together, the base first; groups in the
     order the plan first touches them."""
@@ -128,19 +129,15 @@ def workpiece_order(scene: Scene, routes: Routes) -> list[str]:
             w = up
         return w
 
-    def depth(w: str) -> int:
-        d = 0
-        while (up := wps[w].assemble_onto) is not None and d < len(wps):
-            w, d = up, d + 1
-        return d
-
     groups: dict[str, list[str]] = defaultdict(list)
     for w in scene.workpieces:
         if routes.steps[w.id]:
             groups[root(w.id)].append(w.id)
     ordered = sorted(groups.values(), key=lambda g: min(seen.get(w, late) for w in g))
     return [
-        w for group in ordered for w in sorted(group, key=lambda w: (depth(w), seen.get(w, late)))
+        w
+        for group in ordered
+        for w in sorted(group, key=lambda w: (_depth(scene, w), seen.get(w, late)))
     ]
 
 
