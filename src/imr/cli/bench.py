@@ -26,6 +26,7 @@ from imr.bench.runner import TaskRecord, run_bench
 from imr.cli.app import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.errors import UserError
+from imr.llm import OpenAIBackend
 from imr.report.bench_html import build_bench_report
 
 bench_app = typer.Typer(
@@ -58,7 +59,16 @@ def bench(
         list[str] | None,
         typer.Option("--method", help=f"Repeatable; one of: {', '.join(METHODS)}."),
     ] = None,
-    tier: Annotated[str, typer.Option(help="single, simple, complex or all.")] = "all",
+    tier: Annotated[
+        str, typer.Option(help="single, simple, complex, all, or paraphrase (planners only).")
+    ] = "all",
+    batch: Annotated[
+        list[str] | None,
+        typer.Option("--batch", help="Paraphrase tier: only these batches (repeatable)."),
+    ] = None,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", help="Paraphrase tier: do not list the refusals.")
+    ] = False,
     task: Annotated[
         list[str] | None, typer.Option("--task", help="Only these task ids (repeatable).")
     ] = None,
@@ -85,9 +95,18 @@ def bench(
     """Run methods over the benchmark (default: symbolic on every task)."""
     if ctx.invoked_subcommand is not None:
         return
+    if tier == "paraphrase":
+        from imr.cli.bench_paraphrase import bench_paraphrase
+
+        config = llm_config(model, base_url, cache, offline, no_cache)
+        llm = OpenAIBackend(config) if config.configured else None
+        bench_paraphrase(batch, method or ["symbolic"], llm, task, out_dir, quiet)
+        return
     dataset = load_dataset()
     if tier not in ("all", *TIERS):
-        raise UserError(f"unknown tier {tier!r}; choose one of: all, {', '.join(TIERS)}")
+        raise UserError(
+            f"unknown tier {tier!r}; choose one of: all, {', '.join(TIERS)}, paraphrase"
+        )
     tasks = (
         [dataset.task(t) for t in task]
         if task
