@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from imr.errors import InstructionError, InternalError
 from imr.goals.compile import describe_operation, plan_from_routes, unable
+from imr.goals.intents import Intent
 from imr.goals.route import Router
 from imr.goals.understood import goals_from_plan
 from imr.plan.validate import check_plan
@@ -32,7 +33,8 @@ class SymbolicPlanner:
         parsed = parse(instruction, scene, vocab)
         resolver = Resolver(scene, vocab, parsed)
         intents = resolver.intents()
-        routes = Router(scene).run(intents)
+        _kept_out(intents, resolver.fixed, parsed.forbidden)
+        routes = Router(scene, fixed=frozenset(resolver.fixed)).run(intents)
         if not any(routes.steps.values()):
             done = "; ".join(routes.notes) or "every goal already holds"
             raise InstructionError(f"nothing to do for {instruction.strip()!r}: {done}")
@@ -52,6 +54,22 @@ class SymbolicPlanner:
         return PlanResult(
             self.name, plan, flexible=True, notes=tuple(dict.fromkeys(notes)), goals=goals
         )
+
+
+def _kept_out(intents: list[Intent], fixed: dict[str, str], forbidden: list[OperationType]) -> None:
+    """A part kept out of the job and asked for anyway, or a process forbidden and
+    asked for anyway: the instruction contradicts itself, and is refused."""
+    for intent in intents:
+        for w in intent.workpieces:
+            if w in fixed:
+                raise InstructionError(
+                    f"{fixed[w]} keeps {w} out of the job, but {intent.where} asks to "
+                    f"{intent.verb} it; say which holds"
+                )
+        if intent.op in forbidden:
+            raise InstructionError(
+                f"the instruction says no {intent.op.value}, but {intent.where} asks for it"
+            )
 
 
 __all__ = ["SymbolicPlanner"]

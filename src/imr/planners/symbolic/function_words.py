@@ -4,7 +4,20 @@ the plan."""
 
 from __future__ import annotations
 
+import re
+
 from imr.planners.symbolic.lexicon import words
+from imr.planners.symbolic.shopfloor_words import FILLER_PHRASES, FILLER_WORDS
+
+
+def _split(phrase: str) -> tuple[str, ...]:
+    """A phrase in the tokenizer's words ("you're" is "you", "'re")."""
+    return tuple(re.findall(r"\w+(?:-\w+)*|'\w+", phrase.lower()))
+
+
+_FILLER_KEYS = tuple(_split(p) for p in FILLER_PHRASES)
+#: Politeness and time words that change nothing: "when you get a chance", "pls", "today".
+FILLERS = frozenset("_".join(k) for k in _FILLER_KEYS) | FILLER_WORDS
 
 DETERMINERS = frozenset(words("the a an this that these those"))
 POSSESSIVES = frozenset(words("its their"))
@@ -140,17 +153,20 @@ EXCEPT_WORDS = frozenset(
 COORDINATORS = frozenset(words("and plus as_well_as"))
 
 #: Politeness and manner: they change nothing in the plan.
-ADVERBS = frozenset(
-    words(
-        "please kindly as_it_is as_they_are as_is as_delivered as_supplied as_it_comes "
-        "as_they_come right_away straight_away straight directly one_after_the_other "
-        "one_after_another carefully gently thoroughly "
-        "properly precisely neatly safely quickly "
-        "smoothly immediately now also just simply one_by_one one_at_a_time in_turn in_parallel "
-        "simultaneously at_the_same_time individually separately as_well too completely fully "
-        "i_want_you_to i_would_like_you_to i_d_like_you_to could_you can_you would_you "
-        "you_should we_need_to you_need_to"
+ADVERBS = (
+    frozenset(
+        words(
+            "please kindly as_it_is as_they_are as_is as_delivered as_supplied as_it_comes "
+            "as_they_come right_away straight_away straight directly one_after_the_other "
+            "one_after_another carefully gently thoroughly "
+            "properly precisely neatly safely quickly "
+            "smoothly immediately now also just simply one_by_one one_at_a_time in_turn in_parallel "
+            "simultaneously at_the_same_time individually separately as_well too completely fully "
+            "i_want_you_to i_would_like_you_to i_d_like_you_to could_you can_you would_you "
+            "you_should we_need_to you_need_to"
+        )
     )
+    | FILLERS
 )
 PARTICLES = frozenset(words("up down out away over back together"))
 #: Particles that double as prepositions; a particle only when no noun phrase follows.

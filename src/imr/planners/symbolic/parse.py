@@ -42,28 +42,36 @@ from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
     is_past_participle,
 )
-from imr.planners.symbolic.remarks import RemarkParser
 from imr.planners.symbolic.scenewords import SceneWords
+from imr.planners.symbolic.shopfloor import ShopFloorParser
+from imr.planners.symbolic.shopfloor_words import LATER_WORDS
 from imr.planners.symbolic.syntax import Parsed, Phrase, Prep
 from imr.planners.symbolic.tokens import sentences, tokenize
 from imr.scene.models import Scene
+from imr.vocabulary import OperationType
 
 _CAUSATIVES = frozenset({"use", "have", "let", "get", "make", "ask", "tell", "instruct"})
 
 
-class _SentenceParser(RemarkParser):
+class _SentenceParser(ShopFloorParser):
     _stuck = -1  # where the last round of the sentence loop began
     robots: list[Phrase]
 
-    def parse(self, out: Order) -> None:
+    def parse(self, out: Order, forbidden: list[OperationType]) -> None:
+        polite_ing = self.word() == "would_you_mind"  # "would you mind running H3 ..."
         self._skip_markers()
+        if self._forbidden(forbidden):
+            return
+        place = self._heading_prefix()
         start = self.pos
         before = self._connectives() and bool(out.clauses)
-        forms: tuple[str, ...] = ("base",)
+        forms: tuple[str, ...] = ("ing", "base") if polite_ing else ("base",)
         topic, topic_preps, mode = self._topic()
+        if place and topic is None:  # "On PAL-IN, ...", "Buffer 3 - ...": the parts there
+            topic, topic_preps = [Phrase(place[0].start, place[0].end, "", pronoun="all")], place
         if mode == "passive":
             forms = ("past", "third")
-        elif mode == "robot":
+        elif mode in ("robot", "subject"):
             forms = ("base", "third")
         elif mode in ("needs", "remark"):
             out.add(self.pending, before_last=before)
@@ -94,6 +102,19 @@ class _SentenceParser(RemarkParser):
             if again is not None:
                 out.add(again, before_last=before)
                 before, fresh = False, False
+                continue
+            if self.word() == "->" and self.is_verb(1, forms):  # "bevel -> seam weld"
+                self.take()
+                continue
+            if self._step_extras() or self._claim():
+                continue
+            shop = self._kept_object() or self._declarative() or self._bare_move()
+            if shop is not None:
+                shop.topic, shop.topic_preps = topic, list(topic_preps)
+                out.add(shop, before_last=before and not shop.remark)
+                before, fresh = False, False
+                if shop.verbs:
+                    self._trailing_subordinates(out, shop)
                 continue
             clause_forms = forms
             if self.word() == "to" and (self.is_verb(1) or self.word(1) == "be"):
@@ -152,15 +173,34 @@ class _SentenceParser(RemarkParser):
             self.pos = save
             return None, [], ""
         after = self.pos
+        parts = all(self._names_workpieces(p) for p in topic)
+        if parts:
+            kept = self._kept_subject(topic, preps, save)  # "B2 stays on Pallet A"
+            if kept is not None:
+                self.pending = kept
+                return None, [], "remark"
+            plain = all(pp.role in ("loc", "source") for pp in preps) and not any(
+                self.vocab.unknown(p.words) for p in topic
+            )
+            if plain and self.word() in (":", "-", "->") and self.pos + 1 < len(self.tokens):
+                if self.word() != "->":  # "HSG-114 -> DB-2": the arrow is a move
+                    self.take()
+                return topic, preps, ""  # "K1: polish, then ...", "B2 - chamfer it"
         modal = False
         while self.word() in MODALS or self.word() in ADVERBS or self.word() in THEN_WORDS:
             modal = modal or self.word() in MODALS
             self.take()
         if modal and is_past_participle(self.word()):
+            if parts and set(self._words_between(self.pos, len(self.tokens))) & LATER_WORDS:
+                self.pos = len(self.tokens)  # "The seals will be fitted later": not now
+                self.pending = self._stays_clause(topic, preps, save)
+                return None, [], "remark"
             return topic, preps, "passive"
         if self.is_verb(forms=("base", "third")) and all(self._robot(p) for p in topic):
             self.robots = topic  # "the robots should polish ...", "Robot 1 polishes ..."
             return None, [], "robot"
+        if parts and self.is_verb(forms=("base", "third")):
+            return topic, preps, "subject"  # "The flange on the right rack goes on the cart"
         self.pos = after
         needs = self._needs(topic, preps)
         if needs is not None:
@@ -198,13 +238,15 @@ def parse(text: str, scene: Scene, vocab: SceneWords) -> Parsed:
     out = Order()
     spans: list[tuple[int, int]] = []
     notes: list[str] = []
+    forbidden: list[OperationType] = []
     for index, sentence in enumerate(sentences(tokens)):
         spans.append((sentence[0].start, sentence[-1].end))
         parser = _SentenceParser(text, sentence, index, vocab)
-        parser.parse(out)
+        parser.parse(out, forbidden)
         notes += parser.notes
-    if not out.clauses:
-        raise InstructionError(
-            "the instruction has no action: say what to do with which workpieces"
-        )
-    return Parsed(text, out.clauses, out.order, spans, notes)
+    if not out.clauses or all(c.remark for c in out.clauses):
+        if not any(c.stays for c in out.clauses):
+            raise InstructionError(
+                "the instruction has no action: say what to do with which workpieces"
+            )
+    return Parsed(text, out.clauses, out.order, spans, notes, forbidden)

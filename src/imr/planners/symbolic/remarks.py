@@ -6,6 +6,9 @@ from __future__ import annotations
 from imr.planners.symbolic.clauses import ClauseParser
 from imr.planners.symbolic.function_words import (
     DETERMINERS,
+    GOAL_PREPS,
+    LOC_PREPS,
+    SOURCE_PREPS,
     NEEDS,
     NEGATIONS,
     POSSESSIVES,
@@ -23,6 +26,8 @@ from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
 from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
+
+_SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
 
 
 class RemarkParser(ClauseParser):
@@ -85,7 +90,7 @@ class RemarkParser(ClauseParser):
         while end < len(self.tokens) and not self._separator(end):
             end += 1
         words = [*(lead or []), *self.tokens[self.pos : end]]
-        if not words or not harmless(words):
+        if not words or not harmless(words) or not self._machines_described(words):
             return None
         self.pos = end
         if self._separator(end):
@@ -97,6 +102,28 @@ class RemarkParser(ClauseParser):
         clause.remark = True
         self.notes.append(f"remark: {self.span_text(words[0].start, words[-1].end)!r}")
         return clause
+
+    def _machines_described(self, seg: list[Token]) -> bool:
+        """Machines in a remark only say where something is or was ('on Pallet A',
+        'off the rack'), never where it goes ('..., reject bin')."""
+        for i, t in enumerate(seg):
+            if t.entity is None or t.entity.kind != "machine":
+                continue
+            j = i - 1
+            while (
+                j >= 0
+                and seg[j].entity is None
+                and (seg[j].word in DETERMINERS or self.is_content_word(seg[j].word))
+            ):
+                j -= 1
+            before = seg[j].word if j >= 0 and seg[j].entity is None else ""
+            if before not in LOC_PREPS | SOURCE_PREPS | {"by", "with", "at", "near", "beside"}:
+                return False
+        return True
+
+
+    def is_content_word(self, word: str) -> bool:
+        return word.isalpha() and word not in GOAL_PREPS and word not in _SEPARATORS
 
     def _names_workpieces(self, ph: Phrase) -> bool:
         if ph.entity is not None:

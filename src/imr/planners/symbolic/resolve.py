@@ -39,15 +39,20 @@ class Resolver(PlaceReader):
         self.ctx = Context()
         self.checks: list[tuple[list[str], list[str]]] = []  # from the last object phrases
         self.notes: list[str] = []
+        #: workpieces the instruction keeps out of the job, and the sentence that says so
+        self.fixed: dict[str, str] = {}
+        self.acted: set[str] = set()  # workpieces an earlier clause asked something of
 
     def intents(self) -> list[Intent]:
         per_clause: list[list[Intent]] = []
-        sentence = -1
+        sentence, topic = -1, None
         for index, clause in enumerate(self.parsed.clauses):
             where = quoted(self.parsed.text, *self.parsed.sentences[clause.sentence])
             ref = Referrer(self.scene, self.vocab, where)
-            if clause.sentence != sentence:
-                sentence = clause.sentence
+            if clause.sentence != sentence or (
+                clause.topic is not None and clause.topic is not topic
+            ):
+                sentence, topic = clause.sentence, clause.topic
                 self.ctx.topic = self._topic(clause, ref)
             self.ctx.ahead = lambda index=index, ref=ref: self._ahead(index, ref)
             if clause.repeat:
@@ -55,6 +60,21 @@ class Resolver(PlaceReader):
             else:
                 per_clause.append(self._clause(clause, ref, where))
         return [intent for i in self.parsed.order for intent in per_clause[i]]
+
+    def _left(self, clause: Clause, ref: Referrer, where: str) -> list[Intent] | None:
+        """'leave them on the belt': a move there when an earlier clause worked on them
+        (they are elsewhere by then); None when they stay where they are."""
+        objects = self._objects(clause.objects, ref) or list(self.ctx.last)
+        if not objects or not set(objects) & self.acted:
+            return None
+        if not set(objects) <= self.acted:
+            raise InstructionError(
+                f"{where}: some of {', '.join(objects)} were worked on and some were not; "
+                "say where each goes"
+            )
+        dest = self._machine_ids(clause.preps[0], ref)
+        self.ctx.mention(objects)
+        return [Intent(T, objects, where, "leave", dest, one=len(dest) == 1)]
 
     def _repeat(self, index: int, done: list[list[Intent]], ref: Referrer) -> list[Intent]:
         """'... then do the same for V2': the clauses of this sentence so far (or of the
@@ -167,11 +187,23 @@ class Resolver(PlaceReader):
             near = Places(
                 located=[(min(p.follows, len(clause.objects)) - 1, p) for p in clause.preps]
             )
+            if clause.leave:
+                moved = self._left(clause, ref, where)
+                if moved is not None:
+                    return moved
             try:
                 objects = self._objects(clause.objects, ref, near)
+                if clause.stays and not objects:
+                    objects = list(self.ctx.topic or self.ctx.last)
             finally:
                 self.ctx.generic = False
-            if objects:
+            if clause.stays:
+                if not objects:
+                    raise InstructionError(f"{where} keeps no workpiece named before it")
+                for w in objects:
+                    self.fixed.setdefault(w, where)
+                self.ctx.mentioned += [w for w in objects if w not in self.ctx.mentioned]
+            elif objects:
                 self.ctx.mention(objects)
             return []
         for robot in clause.robots:
@@ -234,6 +266,7 @@ class Resolver(PlaceReader):
             intents = [one for intent in intents for one in pairwise(intent, where)]
         if intents:
             intents[0].checks = checks
+        self.acted |= set(objects)
         self.ctx.mention(objects)
         if clause.gapped:  # "W1 to A and W2 to B, then polish them": them are both
             self.ctx.last = [*dict.fromkeys([*before, *objects])]

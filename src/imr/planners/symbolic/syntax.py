@@ -79,6 +79,10 @@ class Clause:
     repeat: bool = False  # "do the same for V2": the clauses before, for `objects`
     #: a remark ("K3 is a spare"), or "when a flange is done": names workpieces, does nothing
     remark: bool = False
+    #: "leave C3 alone", "B2 stays on Pallet A", "the seals come later": kept out of the job
+    stays: bool = False
+    #: "leave them on the belt": stays if they are there and nothing moved them, else a move
+    leave: bool = False
     without: list[OperationType] = field(default_factory=list)  # "without polishing"
     robots: list[Phrase] = field(default_factory=list)  # "use Robot 2 to ...": not followed
 
@@ -92,6 +96,8 @@ class Parsed:
     order: list[int]
     sentences: list[tuple[int, int]]  # character span of each sentence
     notes: list[str] = field(default_factory=list)  # words read as remarks, and so on
+    #: processes the instruction says not to do at all: "No welding yet."
+    forbidden: list[OperationType] = field(default_factory=list)
 
 
 def quoted(text: str, start: int, end: int) -> str:

@@ -14,10 +14,24 @@ from imr.scene.models import Scene
 
 EntityKind = Literal["workpiece", "machine", "robot"]
 
-_TOKEN = re.compile(r"\w+(?:-\w+)*|['\u2019]\w+|[,;:.!?]|[\"'`\u201c\u201d\u2018\u2019()]|\S")
+_TOKEN = re.compile(r"\w+(?:-\w+)*|['\u2019]\w+|->|=>|[,;:.!?]|[\"'`\u201c\u201d\u2018\u2019()]|\S")
 _SPLIT_ID = re.compile(r"^([^\W\d_]+)(\d+)$")
 QUOTES = frozenset("\"'`\u201c\u201d\u2018\u2019()")
 SENTENCE_END = frozenset(".!?;")
+#: Shop-floor signs, read as the words they stand for: "P7 + P8", "Shell 1 / Shell 2",
+#: "chamfer -> OUT-1", "... | P9: ...", a dash of any width.
+SIGNS = {
+    "+": "and",
+    "&": "and",
+    "/": ",",
+    "|": ";",
+    "\u2014": "-",
+    "\u2013": "-",
+    "=>": "->",
+    "\u2192": "->",
+    "\u21d2": "->",
+    ">": "->",
+}
 
 
 @dataclass(frozen=True)
@@ -116,11 +130,14 @@ def _split_ranges(tokens: list[Token], names: dict[tuple[str, ...], Entity]) -> 
 
 def tokenize(text: str, scene: Scene) -> list[Token]:
     names = scene_names(scene)
-    raw = [
-        Token(m.group(), normalise(m.group()), m.start(), m.end())
-        for m in _TOKEN.finditer(text)
-        if m.group() not in QUOTES
-    ]
+    raw: list[Token] = []
+    for m in _TOKEN.finditer(text):
+        if m.group() in QUOTES:
+            continue
+        if raw and "\n" in text[raw[-1].end : m.start()]:  # a line of a work order ends
+            raw.append(Token("\n", ";", raw[-1].end, raw[-1].end))
+        word = SIGNS.get(m.group()) or normalise(m.group())
+        raw.append(Token(m.group(), word, m.start(), m.end()))
     with_names = _join(_split_ranges(raw, names), dict(names), text)
     function_words: dict[tuple[str, ...], Entity | None] = dict.fromkeys(MULTIWORD)
     return _join(with_names, function_words, text)

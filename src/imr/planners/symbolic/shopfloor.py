@@ -1,0 +1,359 @@
+"""Constructions of shop-floor writing, beside the grammar of `parse` and `clauses`.
+
+Each construction is a method below, named in this table, with its tests in
+tests/test_planner_shopfloor.py:
+
+| construction       | example                                              | reads as                      |
+|--------------------|------------------------------------------------------|-------------------------------|
+| heading            | "Night shift: ...", "WO 4471 - ..."                  | nothing (noted)               |
+| place heading      | "On PAL-IN, deburr the housings ..."                 | the parts there               |
+| declarative remark | "Welder was down most of the night, ..."             | nothing; names for pronouns   |
+| claim              | "A3 - chamfered by hand already, move ..."           | nothing                       |
+| kept subject       | "B2 stays on Pallet A", "K1 can wait", "H3 is on hold"| B2 is not touched            |
+| kept object        | "Don't touch C3", "leave the rest alone", "not HNG-3"| C3 is not touched            |
+| deferred           | "The seals will be fitted later", "Gussets: tomorrow"| not touched                   |
+| forbidden process  | "No welding yet."                                    | no weld anywhere              |
+| bare destination   | "... -> CNV-2", "polish, then outfeed conveyor"      | a move there                  |
+| work-order step    | "polish only", "no deburr"                           | the step; nothing             |
+
+A construction only ever *drops* words that ask for nothing or reads them as keeping a
+part out of the job; whatever it cannot place is left to the grammar, which refuses.
+"""
+
+from __future__ import annotations
+
+from imr.errors import InstructionError
+from imr.planners.symbolic.function_words import (
+    ADVERBS,
+    DETERMINERS,
+    GOAL_PREPS,
+    LOC_PREPS,
+    MODALS,
+    SOURCE_PREPS,
+)
+from imr.planners.symbolic.lexicon import (
+    PROCESS_NOUNS,
+    VERB_FORMS,
+    VERBS,
+    is_past_participle,
+)
+from imr.planners.symbolic.remark_words import harmless
+from imr.planners.symbolic.remarks import RemarkParser
+from imr.planners.symbolic.shopfloor_words import (
+    HEADING_WORDS,
+    JOB_WORDS,
+    KEEP_VERBS,
+    LATER_WORDS,
+    LEAVE_ENDINGS,
+    STATE_VERBS,
+    STAY_VERBS,
+)
+from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
+from imr.vocabulary import OperationType
+
+T = OperationType.TRANSPORT
+SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
+_CLAIM_WORDS = frozenset({"already", "hand", "upstream", "previously", "prev", "pre", "earlier"})
+_NOT = frozenset({"not", "'t", "never", "no"})
+
+
+class ShopFloorParser(RemarkParser):
+    # -- helpers -------------------------------------------------------------------------
+
+    def _segment_end(self, start: int | None = None) -> int:
+        i = self.pos if start is None else start
+        while i < len(self.tokens) and (
+            self.tokens[i].entity is not None or self.tokens[i].word not in SEPARATORS
+        ):
+            i += 1
+        return i
+
+    def _words_between(self, start: int, end: int) -> list[str]:
+        return [t.word for t in self.tokens[start:end] if t.entity is None]
+
+    def _process_word(self, k: int = 0) -> OperationType | None:
+        w = self.word(k)
+        base = VERB_FORMS.get(w)
+        if base is not None and VERBS[base] is not T:
+            return VERBS[base]
+        return PROCESS_NOUNS.get(w)
+
+    def _stays_clause(self, objects: list[Phrase], preps: list[Prep], start: int) -> Clause:
+        first = self.tokens[start]
+        end = self.tokens[max(self.pos - 1, start)].end
+        clause = Clause([], objects, preps, first.start, end, self.sentence, remark=True)
+        clause.stays = True
+        return clause
+
+    def _skip_to_separator(self) -> None:
+        """The rest of a segment that asks for nothing: "for now", "till tomorrow"."""
+        end = self._segment_end()
+        if not harmless(self.tokens[self.pos : end]):
+            raise self.fail()
+        self.pos = end
+
+    # -- headings and remarks --------------------------------------------------------------
+
+    def _heading_prefix(self) -> list[Prep] | None:
+        """'Night shift:', 'WO 5520 / WZ-3', 'Sort list, sorting conveyor:' (the parts on
+        that conveyor): words before a colon or dash that name no workpiece and ask nothing.
+        Returns the places it names (empty for a plain heading), None if there is none."""
+        end = next(
+            (i for i, t in enumerate(self.tokens) if t.entity is None and t.word in (":", "-")),
+            None,
+        )
+        if end is None or end == 0 or end == len(self.tokens) - 1:
+            return None
+        head = self.tokens[:end]
+        if any(t.entity is not None and t.entity.kind != "machine" for t in head):
+            return None
+        places = [t for t in head if t.entity is not None]
+        for i, t in enumerate(head):
+            if t.entity is not None or t.word in HEADING_WORDS or t.word.isdigit():
+                continue
+            if t.word in (",", "'s") or not t.is_word:
+                continue
+            if VERB_FORMS.get(t.word) and not (i and head[i - 1].word in DETERMINERS):
+                return None  # "Polish them: ..." is no heading
+            if t.word in PROCESS_NOUNS or self.vocab.unknown([t.word]) == []:
+                if not places:  # a scene word: "Sort list, sorting conveyor" names a place
+                    return None
+                continue
+        self.notes.append(f"heading: {self.span_text(head[0].start, head[-1].end)!r}")
+        self.pos = end + 1
+        if len(places) > 1:
+            raise self.fail()
+        if places:
+            t = places[0]
+            return [Prep("loc", "on", t.start, t.end,
+                         [Phrase(t.start, t.end, t.text, entity=t.entity)], descriptive=True)]  # fmt: skip
+        return []
+
+    def _declarative(self) -> Clause | None:
+        """'Welder was down most of the night', 'F2 is out of flat', 'C3 came back from
+        final inspection with a crack': a segment that states and asks nothing. Its
+        workpieces are what the next pronoun means."""
+        start = self.pos
+        end = self._segment_end()
+        seg = self.tokens[start:end]
+        if len(seg) < 2 or not any(t.entity is None and t.word in STATE_VERBS for t in seg[1:]):
+            return None
+        first = seg[0]
+        if first.entity is None and (
+            VERB_FORMS.get(first.word) is not None or first.word in KEEP_VERBS | {"leave"}
+        ):
+            return None  # an imperative
+        k = next(i for i, t in enumerate(seg) if i and t.entity is None and t.word in STATE_VERBS)
+        if any(
+            t.entity is None and (self.is_prep(start + i - self.pos) or (i and t.word in ("it", "them")))
+            for i, t in enumerate(seg[:k])
+        ):
+            return None  # "Put it in QB-1, it's ...": an imperative before the statement
+        words = {t.word for t in seg if t.entity is None}
+        if words & (LATER_WORDS | STAY_VERBS | {"hold", "->"}) or not harmless(seg):
+            return None
+        if not self._machines_described(seg):
+            return None
+        objects = [
+            Phrase(t.start, t.end, t.text, entity=t.entity)
+            for t in seg
+            if t.entity is not None and t.entity.kind == "workpiece"
+        ]
+        self.pos = end
+        clause = Clause([], objects, [], first.start, seg[-1].end, self.sentence, remark=True)
+        self.notes.append(f"remark: {self.span_text(first.start, seg[-1].end)!r}")
+        return clause
+
+    def _starts_at(self, i: int) -> bool:
+        save = self.pos
+        self.pos = i
+        try:
+            return self.starts_phrase()
+        finally:
+            self.pos = save
+
+    def _claim(self) -> bool:
+        """'chamfered by hand already', 'already chamfered and fine', 'pre-beveled
+        upstream': a process said to be done, in a work-order step."""
+        end = self._segment_end()
+        seg = self.tokens[self.pos : end]
+        words = {t.word for t in seg if t.entity is None}
+        lead = [t.word for t in seg[:2]]
+        participle = any(is_past_participle(w) and VERBS[VERB_FORMS[w]] is not T for w in lead)
+        if not (participle and words & _CLAIM_WORDS) or not harmless(seg):
+            return False
+        self.notes.append(f"remark: {self.span_text(seg[0].start, seg[-1].end)!r}")
+        self.pos = end
+        return True
+
+    # -- parts kept out of the job -----------------------------------------------------------
+
+    def _kept_subject(self, topic: list[Phrase], preps: list[Prep], start: int) -> Clause | None:
+        """'B2 stays where it is', 'Hub 1's parts stay on their trays', 'K1 can wait till
+        after lunch', 'H3 and H4 are on customer hold', 'Brackets come later', 'The seals
+        will be fitted later', 'Gussets are for tomorrow', 'B3 - hold', 'CVR-7 not on this
+        WO', 'rest untouched'."""
+        save = self.pos
+        if self.word() in (":", "-"):
+            self.take()
+        while self.word() in ADVERBS or self.word() in ("still", "both", "all", "just", "only"):
+            self.take()
+        end = self._segment_end()
+        words = self._words_between(self.pos, end)
+        if not words:
+            self.pos = save
+            return None
+        w = words[0]
+        kept = (
+            w in STAY_VERBS
+            or w in ("untouched", "hold")
+            or (w in MODALS | {"can", "will", "may"} and "wait" in words)
+            or ("hold" in words and ("on" in words or w == "hold"))
+            or bool(set(words) & LATER_WORDS)
+            or (w in _NOT | {"is", "are", "isn", "aren"} and bool(set(words) & (JOB_WORDS | LATER_WORDS | {"yet", "today", "touched", "today's"})))
+        )  # fmt: skip
+        if not kept or (set(words) & set(GOAL_PREPS)):
+            self.pos = save
+            return None
+        place: list[Prep] = []
+        while self.pos < end:
+            if self.word() in ("on", "in", "at") and self.starts_phrase(1):
+                pp = self.prep(descriptive=True)
+                if all(self.kind(t) == "machine" for t in pp.targets):
+                    place.append(pp)
+                continue
+            if self.tok() is not None and self.tok().entity is not None:  # type: ignore[union-attr]
+                self.pos = save
+                return None
+            self.take()
+        return self._stays_clause(topic, preps + place, start)
+
+    def _kept_object(self) -> Clause | None:
+        """ "Don't touch C3", "do not move the flanges", "leave the rest alone", "leave
+        V3 where it is", "hold V3 back", "skip B2", "not HNG-3 though", "no brackets"."""
+        start = self.pos
+        w = self.word()
+        if w in ("don", "do", "dont") and self.word(1) in _NOT:
+            self.take()
+            self.take()
+            if self.word() not in KEEP_VERBS:
+                self.pos = start
+                return None
+            self.take()
+            if self.word() in ("with", "on"):
+                self.take()
+        elif w in ("never",) and self.word(1) in KEEP_VERBS:
+            self.take()
+            self.take()
+        elif w in ("hold", "skip", "not", "no", "leave", "keep") and self.starts_phrase(1):
+            self.take()
+        else:
+            return None
+        if not self.starts_phrase():
+            self.pos = start
+            return None
+        try:
+            objects = self.phrases()
+        except InstructionError:
+            self.pos = start
+            return None
+        if not all(self.kind(p) == "workpiece" or p.pronoun or p.others for p in objects):
+            self.pos = start
+            return None
+        places: list[Prep] = []
+        if w in ("leave", "keep"):
+            if self.word() in LEAVE_ENDINGS | {"back"} or self.word() == "as_is":
+                self.take()
+            elif self.word() == "where" or (self.word() == "in" and self.word(1) == "place"):
+                while self.pos < self._segment_end():
+                    self.take()
+            elif self.word() in LOC_PREPS and self.starts_phrase(1):
+                pp = self.prep(descriptive=True)
+                clause = self._stays_clause(objects, [pp], start)
+                clause.leave = True  # stays if they are there already, else a move
+                return clause
+            else:
+                self.pos = start
+                return None
+        elif w == "hold" and self.word() == "back":
+            self.take()
+        while self.word() in ("on", "in", "at") and self.starts_phrase(1):
+            places.append(self.prep(descriptive=True))
+        self._skip_to_separator()
+        return self._stays_clause(objects, places, start)
+
+    def _forbidden(self, out_forbidden: list[OperationType]) -> bool:
+        """'No welding yet.', 'no polishing today': a process not to be done at all."""
+        if self.word() not in ("no", "without") or self._process_word(1) is None:
+            return False
+        if self.pos != 0:
+            return False
+        op = self._process_word(1)
+        save = self.pos
+        self.take()
+        self.take()
+        if self._segment_end() != len(self.tokens) or not harmless(self.tokens[self.pos :]):
+            self.pos = save
+            return False
+        self.pos = len(self.tokens)
+        assert op is not None
+        out_forbidden.append(op)
+        return True
+
+    # -- work-order steps ------------------------------------------------------------------
+
+    def _bare_move(self) -> Clause | None:
+        """'-> CNV-2', 'then outfeed conveyor', 'straight into the reject bin', 'into the
+        rework bin with it': a destination where a verb would be, read as a move there."""
+        start = self.pos
+        arrow = self.word() == "->"
+        if arrow:
+            self.take()
+        while self.word() in ADVERBS or self.word() in ("out", "back", "then"):
+            self.take()
+        prep = self.word() if self.word() in GOAL_PREPS | {"on", "in"} else None
+        if prep is not None:
+            self.take()
+        if not self.starts_phrase():
+            self.pos = start
+            return None
+        at = self.pos
+        try:
+            target = self.phrase()
+        except InstructionError:
+            self.pos = start
+            return None
+        if self.kind(target) != "machine" or self.vocab.is_robot(target.words):
+            self.pos = start
+            return None
+        if not (arrow or prep or self.at_end() or self.word() in SEPARATORS):
+            self.pos = start
+            return None
+        if not (arrow or prep) and target.words and self._process_word_in(target.words[-1]):
+            self.pos = start  # "rough polishing, then fine polishing": processes, not places
+            return None
+        first = self.tokens[start]
+        verb = Verb("move", T, first.text)
+        goal = Prep("goal", prep or "to", self.tokens[at].start, target.end, [target])
+        clause = Clause([verb], [], [goal], first.start, target.end, self.sentence)
+        if self.word() == "with" and self.word(1) in ("it", "them"):  # "into the bin with it"
+            self.take()
+            clause.objects = [self.phrase()]
+        self._adjuncts(clause)
+        return clause
+
+    @staticmethod
+    def _process_word_in(word: str) -> bool:
+        base = VERB_FORMS.get(word)
+        return word in PROCESS_NOUNS or (base is not None and VERBS[base] is not T)
+
+    def _step_extras(self) -> bool:
+        """'only' after a step ('polish only'), 'no deburr' in a step list: nothing to do."""
+        if self.word() in ("only", "just"):
+            self.take()
+            return True
+        if self.word() in ("no", "without") and self._process_word(1) is not None:
+            self.take()
+            self.take()
+            return True
+        return False

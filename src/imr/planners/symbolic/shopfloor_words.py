@@ -1,0 +1,84 @@
+"""Words of shop-floor writing: politeness and time fillers, the words that keep a part
+out of the job ("leave", "hold", "not today"), the words of declarative remarks, and
+headings ("Night shift:", "WO 4471"). The constructions that use them are in
+`imr.planners.symbolic.shopfloor`."""
+
+from __future__ import annotations
+
+from imr.planners.symbolic.lexicon import words
+
+#: Multi-word fillers, joined by the tokenizer into one word each.
+FILLER_PHRASES: tuple[str, ...] = (
+    "when you get a chance",
+    "when you get a sec",
+    "when you get a second",
+    "when you get a minute",
+    "when you get a moment",
+    "when you have a minute",
+    "when you have a moment",
+    "when you have time",
+    "if you can",
+    "if possible",
+    "for me",
+    "as normal",
+    "as usual",
+    "for now",
+    "for today",
+    "this shift",
+    "this morning",
+    "this afternoon",
+    "while you're at it",
+    "while you are at it",
+    "could someone",
+    "could somebody",
+    "can someone",
+    "can somebody",
+    "would someone",
+    "would you mind",
+    "would you please",
+    "thank you",
+    "until further notice",
+    "till further notice",
+    "as soon as possible",
+    "when done",
+    "when it's done",
+    "when they're done",
+    "once they're done",
+    "once it's done",
+    "when you're done",
+    "the normal route",
+    "as is",
+)
+#: One-word fillers.
+FILLER_WORDS = frozenset(words("pls plz thanks thx cheers today asap ok okay"))
+
+#: "Don't touch C3", "leave the rest alone", "hold V3 back": verbs that keep a part out.
+KEEP_VERBS = frozenset(words("touch move process run use bother disturb start handle"))
+#: "B2 stays", "Hub 1's parts stay on their trays", "K1 can wait": a subject kept out.
+STAY_VERBS = frozenset(
+    words("stay stays remain remains wait waits sit sits hold holds keep keeps rest rests")
+)
+#: "... come later", "... not today", "... for tomorrow": not part of this job.
+LATER_WORDS = frozenset(words("later tomorrow tomorrows tomorrow's afterwards_later next_shift"))
+#: "leave it alone", "leave them where they are", "as it is".
+LEAVE_ENDINGS = frozenset(words("alone untouched be put"))
+#: Words that name the job itself: "not on this WO", "not this job", "not part of the run".
+JOB_WORDS = frozenset(words("wo job order run batch list lot ticket"))
+
+#: Words a declarative remark is recognised by: it states, it does not ask.
+STATE_VERBS = frozenset(
+    words(
+        "is are was were 's 're has have had got gets came come comes ran went ended arrived "
+        "failed measured isn aren wasn weren hasn haven hadn didn doesn don been belongs belong "
+        "looks look seems seem"
+    )
+)
+#: Words that begin a heading: "Night shift:", "Heads up:", "WO 4471 -", "For the morning crew:".
+HEADING_WORDS = frozenset(
+    words(
+        "shift night late lates early earlies day days morning afternoon evening crew handover "
+        "hand-over handing heads up note notes nb fyi wo priority priorities from for the to "
+        "over sort list order cell line station bay plan today tonight week changeover team "
+        "a an of and with on rev revision job"
+    )
+)
