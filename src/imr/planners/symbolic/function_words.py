@@ -125,8 +125,16 @@ MULTIWORD: tuple[tuple[str, ...], ...] = tuple(
         "you should",
         "we need to",
         "you need to",
+        "ready to go",
+        "seam weld",
+        "seam welds",
+        "seam welding",
+        "seam welded",
+        "spot weld",
+        "spot welding",
+        "spot welded",
     )
-)
+) + _FILLER_KEYS
 
 #: Words that join clauses and keep their order.
 THEN_WORDS = frozenset(

@@ -30,7 +30,7 @@ VERBS: dict[str, OperationType] = {
         words("polish grind sand buff smooth smoothen deburr burnish hone lap abrade refinish"),
         P,
     ),
-    **dict.fromkeys(words("weld tack braze tack-weld spot-weld seam-weld"), W),
+    **dict.fromkeys(words("weld tack braze tack-weld spot-weld seam-weld seam_weld spot_weld"), W),
     **dict.fromkeys(words("bevel chamfer"), B),
     **dict.fromkeys(
         words(
@@ -44,7 +44,8 @@ VERBS: dict[str, OperationType] = {
             "move place put transport carry bring deliver take transfer load unload offload stack "
             "drop lay send set position convey shift relocate return remove fetch lift store "
             "deposit dump feed pick hand pass leave ship dispatch collect grab stow throw toss "
-            "clear stage route forward go scrap discard reject"
+            "clear stage route forward go scrap discard reject park stick chuck quarantine "
+            "empty pull pack bin"
         ),
         T,
     ),
@@ -75,6 +76,8 @@ _IRREGULAR: dict[str, tuple[str, ...]] = {
     "throw": ("threw", "thrown", "throws", "throwing"),
     "go": ("goes", "went", "gone", "going"),
     "scrap": ("scrapped", "scraps", "scrapping"),
+    "stick": ("stuck", "sticks", "sticking"),
+    "bin": ("binned", "bins", "binning"),
 }
 
 #: Words with another spelling, mapped to the one the lexicon uses.
@@ -91,6 +94,7 @@ VARIANTS: dict[str, str] = {
     "work-piece": "workpiece",
     "work-pieces": "workpieces",
     "conveyer": "conveyor",
+    "conv": "conveyor",
     "afterward": "afterwards",
     "onto": "onto",
     "firstly": "first",
@@ -193,6 +197,9 @@ LLM_HINT = "for free-form instructions configure an LLM (--model or IMR_LLM_MODE
 VERB_PREFIXES = frozenset(words("rough fine finish pre re hand machine precision"))
 #: Verbs that say where the workpiece goes: "scrap it" -> the scene's scrap bin.
 TO_BIN = frozenset(words("scrap discard reject"))
+#: Verbs that name their destination by a machine of the scene: "pack it" -> the one
+#: machine whose name says packing, "bin it" and "quarantine it" -> the one bin so named.
+NAMED_DESTINATION = frozenset(words("pack bin quarantine"))
 #: Canonical verbs: their operation never depends on the scene.
 CANONICAL = frozenset(words("polish weld bevel assemble"))
 

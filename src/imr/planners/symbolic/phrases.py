@@ -28,7 +28,8 @@ from imr.planners.symbolic.function_words import (
     QUANTIFIERS,
     RELATIVES,
 )
-from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, singular
+from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, VERB_FORMS, VERBS, singular
+from imr.vocabulary import OperationType
 from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Phrase, Prep, Role
 from imr.planners.symbolic.wordclass import WordClasses
@@ -231,8 +232,10 @@ class PhraseParser(WordClasses):
         t = self.take()
         role = cast(Role, PREP_ROLES[t.word])
         pp = Prep(role, t.word, t.start, t.end, follows=follows, descriptive=descriptive)
-        if role in ("by", "for") and self.word() in PROCESS_NOUNS:
-            pp.process = self.vocab.process_of(self.word())
+        k = 1 if self.word() in ("a", "an", "another") else 0
+        if role in ("by", "for") and (self.word(k) in PROCESS_NOUNS or _base_process(self.word(k))):
+            pp.process = self.vocab.process_of(self.word(k))  # "for polishing", "for a chamfer"
+            self.pos += k
             pp.end = self.take().end
             return pp
         save = self.pos
@@ -245,7 +248,15 @@ class PhraseParser(WordClasses):
                 raise
             self.pos = save  # "for the next cycle": a purpose, not followed
             while not self.at_end() and self.word() not in (",", "and", "then", ":"):
+                if self.word() in PROCESS_NOUNS or _base_process(self.word()):
+                    raise self.fail()  # a purpose that asks for a process is not dropped
                 self.take()
         pp.end = self.tokens[self.pos - 1].end
         pp.said = self.span_text(pp.start, pp.end)
         return pp
+
+
+def _base_process(word: str) -> bool:
+    """'chamfer', 'buff': the base form of a process verb, used as a noun ("a buff")."""
+    base = VERB_FORMS.get(word)
+    return base == word and VERBS[base] is not OperationType.TRANSPORT

@@ -48,6 +48,8 @@ FILLER_PHRASES: tuple[str, ...] = (
     "when you're done",
     "the normal route",
     "as is",
+    "ready to go",
+    "i.e.",
 )
 #: One-word fillers.
 FILLER_WORDS = frozenset(words("pls plz thanks thx cheers today asap ok okay"))
