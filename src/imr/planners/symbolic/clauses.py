@@ -115,7 +115,9 @@ class ClauseParser(PhraseParser):
                 self.take()
             prefix, dash, _ = t.text.lower().partition("-")
             manner = prefix if dash and prefix in VERB_PREFIXES else None
-            verbs.append(Verb(base, self.vocab.process_of(base), t.text, manner))
+            verbs.append(
+                Verb(base, self.vocab.process_of(base, self.named_processes), t.text, manner)
+            )
             while self.word() in PARTICLES or (
                 self.word() in PREP_PARTICLES and not self.starts_phrase(1)
             ):
@@ -154,7 +156,7 @@ class ClauseParser(PhraseParser):
                 self.take()  # ", without polishing"
             elif w in ("without", "no") and self.word(1) in PROCESS_NOUNS:
                 self.take()  # "without beveling", "(no deburring needed)": nothing to add
-                clause.without.append(self.vocab.process_of(self.take().word))
+                clause.without.append(self.vocab.process_of(self.take().word, self.named_processes))
                 while self.word() in ("it", "them", "needed", "required", "necessary"):
                     self.take()
             elif w in PATH_PARTICLES and self._machine_follows():

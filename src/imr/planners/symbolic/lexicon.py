@@ -51,6 +51,10 @@ VERBS: dict[str, OperationType] = {
     ),
 }
 
+#: Verbs whose process depends on the cell: "deburr" is a bevel on a beveling station and a
+#: polish on a polishing table; where the scene has both (and names neither for it), asked.
+AMBIGUOUS_PROCESSES: dict[str, tuple[OperationType, ...]] = {"deburr": (B, P)}
+
 #: Forms that the regular rules below get wrong.
 _IRREGULAR: dict[str, tuple[str, ...]] = {
     "put": ("put", "puts", "putting"),

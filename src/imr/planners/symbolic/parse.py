@@ -33,6 +33,7 @@ from imr.errors import InstructionError
 from imr.planners.symbolic.clauses import Order
 from imr.planners.symbolic.function_words import (
     ADVERBS,
+    EXCEPT_WORDS,
     MODALS,
     ORDINALS,
     SUBORDINATORS,
@@ -74,7 +75,7 @@ class _SentenceParser(ShopFloorParser):
         elif mode in ("robot", "subject"):
             forms = ("base", "third")
         elif mode in ("needs", "remark"):
-            out.add(self.pending, before_last=before)
+            out.add(self.pending, before_last=before or (self._first and bool(out.clauses)))
             before = False
             if mode == "needs":
                 forms = ("past", "third", "base")
@@ -127,7 +128,8 @@ class _SentenceParser(ShopFloorParser):
             clause = self.clause(clause_forms, topic, topic_preps)
             clause.robots = robots
             first = self._first
-            out.add(clause, before_last=before or (first and len(out.clauses) > first_clause))
+            # "... first": before the clause just read, also one of an earlier sentence
+            out.add(clause, before_last=before or (first and bool(out.clauses)))
             before, fresh = False, False
             self._trailing_subordinates(out, clause)
             while self._gap(out, clause):
@@ -225,6 +227,10 @@ class _SentenceParser(ShopFloorParser):
         while True:
             while self.is_prep() and self.word() != "to":
                 preps.append(self.prep(follows=len(topic), descriptive=True))
+                if self.word() in EXCEPT_WORDS and self.starts_phrase(1):
+                    self.take()  # "Everything on RK-1 except the angle bar"
+                    topic[-1].excluded += self.phrases()
+                self._belongs(topic[-1])
             if not (preps and self.word() in (",", "and") and self.is_entity(1)):
                 return topic, preps
             self.take()

@@ -29,10 +29,10 @@ from imr.planners.symbolic.function_words import (
     RELATIVES,
 )
 from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, VERB_FORMS, VERBS, singular
-from imr.vocabulary import OperationType
 from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Phrase, Prep, Role
 from imr.planners.symbolic.wordclass import WordClasses
+from imr.vocabulary import OperationType
 
 
 class PhraseParser(WordClasses):
@@ -77,7 +77,14 @@ class PhraseParser(WordClasses):
     def _pronoun(self, ph: Phrase) -> bool:
         w = self.word()
         if w in PRONOUN_WORDS and not (w in DETERMINERS and ph.determiner):
-            ph.pronoun = "each" if w == "each_one" else ("all" if w == "everything" else w)
+            ph.pronoun = "each" if w == "each_one" else w
+            if w in ("everything", "anything", "whatever"):
+                ph.pronoun = "all"
+                if self.is_content(1):  # "whatever flange is on the right rack"
+                    self.take()
+                    ph.quantifier = "all"
+                    self._body(ph)
+                    return True
             self.take()
             return True
         if w in ("the_rest", "others") or (w == "rest" and ph.determiner == "the"):
@@ -188,11 +195,30 @@ class PhraseParser(WordClasses):
                 ph.modifiers.append(self.prep(descriptive=True))
             elif w == "," and self.word(1) in ("which", "who") and self._aside():
                 continue  # "L3, which is misshapen, ...": a remark
+            elif self._belongs(ph):
+                continue
+            elif w == "'s" and ph.pronoun and (self.word(1) in DESCRIPTIVE or self.is_prep(1)):
+                self.take()  # "whatever's sitting on the pallet"
             elif w in EXCEPT_WORDS and self.starts_phrase(1) and self.word(1) != "first":
                 self.take()
                 ph.excluded += self.phrases()
             else:
                 return ph
+
+    def _belongs(self, ph: Phrase) -> bool:
+        """'that belong(s) to base plate 1', 'meant for it': parts joined onto that base."""
+        k = 1 if self.word() in RELATIVES else 0
+        if self.word(k) in ("belongs", "belong") and self.word(k + 1) in ("to", "on", "onto", "with"):
+            k += 2
+        elif self.word(k) == "meant" and self.word(k + 1) == "for":
+            k += 2
+        else:
+            return False
+        if not self.starts_phrase(k):
+            return False
+        self.pos += k
+        ph.belongs = self.phrase()
+        return True
 
     def _aside(self) -> bool:
         """Skip ', which is misshapen,' when it asks for nothing."""
@@ -234,7 +260,9 @@ class PhraseParser(WordClasses):
         pp = Prep(role, t.word, t.start, t.end, follows=follows, descriptive=descriptive)
         k = 1 if self.word() in ("a", "an", "another") else 0
         if role in ("by", "for") and (self.word(k) in PROCESS_NOUNS or _base_process(self.word(k))):
-            pp.process = self.vocab.process_of(self.word(k))  # "for polishing", "for a chamfer"
+            pp.process = self.vocab.process_of(
+                self.word(k), self.named_processes
+            )  # "for polishing", "for a chamfer"
             self.pos += k
             pp.end = self.take().end
             return pp

@@ -16,7 +16,7 @@ from imr.errors import InstructionError
 from imr.goals.joins import assemblies, base_and_parts
 from imr.goals.text import listing
 from imr.planners.symbolic.context import Context
-from imr.planners.symbolic.lexicon import PART_NOUNS, is_plural, singular, state_word
+from imr.planners.symbolic.lexicon import GENERIC_WORKPIECE_NOUNS, PART_NOUNS, is_plural, singular, state_word
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Phrase, Prep, not_understood
 from imr.scene.models import Scene
@@ -65,7 +65,23 @@ class Referrer:
             kind = {"workpiece": "workpieces", "machine": "machines", "robot": "robot"}
             return Ref(kind[ph.entity.kind], [ph.entity.id], one=True)  # type: ignore[arg-type]
         if ph.pronoun is not None and ph.pronoun != "others":
-            return Ref("workpieces", self._pronoun(ph, ctx))
+            ids = self._pronoun(ph, ctx)
+            for mod in [*ph.modifiers, *(at or [])]:  # "everything on pallet B"
+                ids = self.restrict(ids, mod.targets, ctx, ph.text)
+            for ex in ph.excluded:  # "everything except the angle bar"
+                gone = set(self.refer(ex, ctx).ids)
+                ids = [w for w in ids if w not in gone]
+            return Ref("workpieces", self._belonging(ph, ids, ctx))
+        if ph.of is not None and ph.words and (
+            singular(ph.words[-1]) in GENERIC_WORKPIECE_NOUNS or self._names_workpiece(ph.words)
+        ):
+            owners = self.refer(ph.of, ctx)  # "Hub 2's parts": those that go onto Hub 2
+            if owners.kind == "workpieces":
+                base = self.vocab.workpieces_matching(ph.words) or []
+                ids = [w for w in base if self.scene.workpieces_by_id[w].assemble_onto in owners.ids]
+                if not ids:
+                    raise self._no_workpiece(ph.text)
+                return Ref("workpieces", ids)
         if ph.of is not None and (not ph.words or singular(ph.words[-1]) in PART_NOUNS):
             inner = self.refer(ph.of, ctx)
             if inner.kind == "workpieces" and (ph.count or ph.ordinals):
@@ -185,6 +201,7 @@ class Referrer:
         for ex in ph.excluded:
             gone = set(self.refer(ex, ctx).ids)
             base = [w for w in base if w not in gone]
+        base = self._belonging(ph, base, ctx)
         if ph.possessive:
             owners = set(ctx.last if ctx.owners is None else ctx.owners)
             base = [w for w in base if base_and_parts(self.scene, w) & owners]
@@ -205,6 +222,19 @@ class Referrer:
             ph.determiner not in ("a", "an") or ctx.generic  # "when a flange is done"
         )
         return self._pick(ph, base, anaphoric, ctx)
+
+    def _belonging(self, ph: Phrase, ids: list[str], ctx: Context) -> list[str]:
+        """Those of `ids` that go onto the base that `ph.belongs` names."""
+        if ph.belongs is None:
+            return ids
+        owners = self.refer(ph.belongs, ctx)
+        kept = [w for w in ids if self.scene.workpieces_by_id[w].assemble_onto in owners.ids]
+        if owners.kind != "workpieces" or not kept:
+            raise InstructionError(
+                f"'{ph.text}' in {self.where}: none of {listing(ids)} goes onto "
+                f"{listing(owners.ids) or repr(ph.belongs.text)}"
+            )
+        return kept
 
     def _by_state(self, words: list[str], base: list[str], ctx: Context, ph: Phrase) -> list[str]:
         """'the polished plates': those polished in the scene or by an earlier clause;
@@ -233,8 +263,10 @@ class Referrer:
     ) -> list[str]:
         if ctx is not None and anaphoric and not ph.others:
             seen = [w for w in ctx.mentioned if w in base]
-            if seen and (ph.determiner or ph.quantifier in ("each", "both")):
-                base = sorted(seen, key=self.order.__getitem__)
+            bare_one = ph.determiner is None and len(seen) == 1 and bool(ph.words)
+            bare_one = bare_one and not is_plural(ph.words[-1]) and ph.quantifier is None
+            if seen and (ph.determiner or ph.quantifier in ("each", "both") or bare_one):
+                base = sorted(seen, key=self.order.__getitem__)  # "impeller" after IMP-11
         if not base:
             raise self._no_workpiece(ph.name or ph.text)
         if ph.ordinals:

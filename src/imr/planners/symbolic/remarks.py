@@ -8,11 +8,11 @@ from imr.planners.symbolic.function_words import (
     DETERMINERS,
     GOAL_PREPS,
     LOC_PREPS,
-    SOURCE_PREPS,
     NEEDS,
     NEGATIONS,
     POSSESSIVES,
     PRONOUNS,
+    SOURCE_PREPS,
 )
 from imr.planners.symbolic.lexicon import (
     PART_NOUNS,
@@ -38,9 +38,10 @@ class RemarkParser(ClauseParser):
     def _needs(self, topic: list[Phrase], preps: list[Prep]) -> Clause | None:
         """'V3 only needs polishing', 'Bracket 1 needs its edges beveled before ...'."""
         save = self.pos
-        while self.word() in ("only", "just", "also", "still"):
+        while self.word() in ("only", "just", "also", "still", "both", "all", "each"):
             self.take()
-        if self.word() not in NEEDS or self.word(1) in NEGATIONS:
+        light = self.word() in ("get", "gets") and self.word(1) in ("a", "an", "another")
+        if (self.word() not in NEEDS and not light) or self.word(1) in NEGATIONS:
             self.pos = save
             return None
         self.take()
@@ -53,11 +54,16 @@ class RemarkParser(ClauseParser):
             while self.is_content() and not self._process_participle():
                 self.take()
         verbs: list[Verb] = []
-        while (w := self.word()) in PROCESS_NOUNS or is_past_participle(w):
+        noun = self.tokens[self.pos - 1].word in ("a", "an", "another")  # "wants a lap"
+        while (w := self.word()) in PROCESS_NOUNS or is_past_participle(w) or (
+            noun and VERB_FORMS.get(w) == w and VERBS[w] is not OperationType.TRANSPORT
+        ):
             base = VERB_FORMS.get(w, {"assembly": "assemble"}.get(w, w))
             if VERBS.get(base) is OperationType.TRANSPORT:
                 break
-            verbs.append(Verb(base, self.vocab.process_of(w), self.take().text))
+            verbs.append(
+                Verb(base, self.vocab.process_of(w, self.named_processes), self.take().text)
+            )
             while self.word() in ("and", ",", "then", "and_then") and (
                 self.word(1) in PROCESS_NOUNS
                 or is_past_participle(self.word(1))
@@ -120,7 +126,6 @@ class RemarkParser(ClauseParser):
             if before not in LOC_PREPS | SOURCE_PREPS | {"by", "with", "at", "near", "beside"}:
                 return False
         return True
-
 
     def is_content_word(self, word: str) -> bool:
         return word.isalpha() and word not in GOAL_PREPS and word not in _SEPARATORS

@@ -13,7 +13,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from imr.errors import InstructionError
 from imr.planners.symbolic.lexicon import (
+    AMBIGUOUS_PROCESSES,
     CANONICAL,
     DEVICE_WORDS,
     GENERIC_MACHINE_NOUNS,
@@ -157,10 +159,13 @@ class SceneWords:
             return 2, strong
         return (1, weak) if weak else (0, generic or None)
 
-    def process_of(self, word: str) -> OperationType:
+    def process_of(
+        self, word: str, besides: frozenset[OperationType] = frozenset()
+    ) -> OperationType:
         """The process a verb or process noun asks for. A synonym that names a machine of
         the scene means what that machine does: 'deburr' at a deburring station that
-        bevels is a bevel, at a deburring table that polishes a polish."""
+        bevels is a bevel, at a deburring table that polishes a polish. `besides` are the
+        processes the sentence names in other words."""
         base = VERB_FORMS.get(word, word)
         op = VERBS.get(base) or PROCESS_NOUNS[word]
         if base in CANONICAL or op is OperationType.TRANSPORT:
@@ -173,7 +178,21 @@ class SceneWords:
             for o in m.operations
             if o is not OperationType.TRANSPORT
         }
-        return done.pop() if len(done) == 1 else op
+        if len(done) == 1:
+            return done.pop()
+        if base in AMBIGUOUS_PROCESSES:  # "deburr": an edge broken by a bevel or by polishing
+            options = AMBIGUOUS_PROCESSES[base]
+            hosted = {o for o in options for m in self.scene.machines if m.hosts(o)}
+            if len(hosted) > 1 and len(hosted - besides) == 1:
+                hosted -= besides  # "deburr + polish": the deburring is not the polish
+            if len(hosted) != 1:
+                either = " or ".join(sorted(o.value for o in AMBIGUOUS_PROCESSES[base]))
+                raise InstructionError(
+                    f"'{word}' could mean {either} in this cell; say which (for example "
+                    f"'{sorted(o.value for o in AMBIGUOUS_PROCESSES[base])[0]} ...')"
+                )
+            return hosted.pop()
+        return op
 
     def words_of(self, ident: str) -> frozenset[str]:
         """The words that may follow an id and still name the same thing."""

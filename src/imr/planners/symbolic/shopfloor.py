@@ -29,7 +29,6 @@ from imr.planners.symbolic.function_words import (
     GOAL_PREPS,
     LOC_PREPS,
     MODALS,
-    SOURCE_PREPS,
 )
 from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
@@ -145,7 +144,8 @@ class ShopFloorParser(RemarkParser):
             return None  # an imperative
         k = next(i for i, t in enumerate(seg) if i and t.entity is None and t.word in STATE_VERBS)
         if any(
-            t.entity is None and (self.is_prep(start + i - self.pos) or (i and t.word in ("it", "them")))
+            t.entity is None
+            and (self.is_prep(start + i - self.pos) or (i and t.word in ("it", "them")))
             for i, t in enumerate(seg[:k])
         ):
             return None  # "Put it in QB-1, it's ...": an imperative before the statement
@@ -197,6 +197,10 @@ class ShopFloorParser(RemarkParser):
         if self.word() in (":", "-"):
             self.take()
         while self.word() in ADVERBS or self.word() in ("still", "both", "all", "just", "only"):
+            self.take()
+        while self.word() in MODALS | {"can", "will", "may", "could", "'ll"} and self.word(1):
+            if self.word() in ("is", "are") and self.word(1) == "on":
+                break  # "H3 is on hold"
             self.take()
         end = self._segment_end()
         words = self._words_between(self.pos, end)

@@ -5,6 +5,8 @@ bearing")."""
 
 from __future__ import annotations
 
+from functools import cached_property
+
 from imr.planners.symbolic.function_words import (
     ADVERBS,
     BEFORE_THAT,
@@ -27,10 +29,20 @@ from imr.planners.symbolic.function_words import (
     SUBORDINATORS,
     THEN_WORDS,
 )
-from imr.planners.symbolic.lexicon import singular, verb_form
+from imr.planners.symbolic.lexicon import (
+    AMBIGUOUS_PROCESSES,
+    VERB_FORMS,
+    VERBS,
+    singular,
+    verb_form,
+)
 from imr.planners.symbolic.scenewords import SceneWords, trailing_number
+from imr.planners.symbolic.shopfloor_words import LATER_WORDS, STAY_VERBS
 from imr.planners.symbolic.syntax import Cursor, Phrase
 from imr.planners.symbolic.tokens import Token
+from imr.vocabulary import OperationType
+
+T = OperationType.TRANSPORT
 
 _FUNCTION = (
     DETERMINERS
@@ -58,10 +70,30 @@ _FUNCTION = (
 )
 
 
+#: Words that follow a subject and are no part of it: "Seals stay on Tray 2".
+_NOT_NOUNS = (
+    STAY_VERBS
+    | LATER_WORDS
+    | frozenset(
+        {"come", "comes", "only", "untouched", "both", "not", "need", "needs", "wants", "want"}
+    )
+)
+
+
 class WordClasses(Cursor):
     def __init__(self, text: str, tokens: list[Token], sentence: int, vocab: SceneWords) -> None:
         super().__init__(text, tokens, sentence)
         self.vocab = vocab
+
+    @cached_property
+    def named_processes(self) -> frozenset[OperationType]:
+        """The processes this sentence names by words that mean one process only."""
+        out = set()
+        for t in self.tokens:
+            base = VERB_FORMS.get(t.word)
+            if base is not None and base not in AMBIGUOUS_PROCESSES and VERBS[base] is not T:
+                out.add(VERBS[base])
+        return frozenset(out)
 
     # -- word classes --------------------------------------------------------------------
 
@@ -95,6 +127,8 @@ class WordClasses(Cursor):
         w = t.word
         if w in _FUNCTION or w.isdigit() or w in MODALS:
             return False
+        if w in _NOT_NOUNS and singular(w) not in self.vocab.vocabulary:
+            return False  # "the seals stay", "the brackets come later"
         if w in DESCRIPTIVE and (self.is_prep(k + 1) or self.word(k + 1) in DESCRIPTIVE):
             return False
         form = verb_form(w)
