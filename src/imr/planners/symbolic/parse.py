@@ -33,6 +33,7 @@ from imr.errors import InstructionError
 from imr.planners.symbolic.clauses import Order
 from imr.planners.symbolic.function_words import (
     ADVERBS,
+    GOAL_PREPS,
     EXCEPT_WORDS,
     MODALS,
     ORDINALS,
@@ -109,7 +110,20 @@ class _SentenceParser(ShopFloorParser):
                 continue
             if self._step_extras() or self._claim():
                 continue
-            shop = self._kept_object() or self._declarative() or self._bare_move()
+            subject = self._subject_pronoun()  # "..., then they go on the belt"
+            if subject is not None:
+                clause = self.clause(("base", "third"), topic, topic_preps)
+                clause.objects = clause.objects or [subject]
+                out.add(clause, before_last=before)
+                before, fresh = False, False
+                self._trailing_subordinates(out, clause)
+                continue
+            shop = (
+                self._kept_object()
+                or self._nothing_else()
+                or self._declarative()
+                or self._bare_move()
+            )
             if shop is not None:
                 shop.topic, shop.topic_preps = topic, list(topic_preps)
                 out.add(shop, before_last=before and not shop.remark)
@@ -184,6 +198,10 @@ class _SentenceParser(ShopFloorParser):
             plain = all(pp.role in ("loc", "source") for pp in preps) and not any(
                 self.vocab.unknown(p.words) for p in topic
             )
+            while self.word() in ADVERBS and self.word(1) in (":", "-", "->"):
+                self.take()  # "Just A2 today - ..."
+            if plain and self.word() in GOAL_PREPS and self.starts_phrase(1):
+                return topic, preps, ""  # "BRK-13 to the scrap cart": a move, read next
             if plain and self.word() in (":", "-", "->") and self.pos + 1 < len(self.tokens):
                 if self.word() != "->":  # "HSG-114 -> DB-2": the arrow is a move
                     self.take()

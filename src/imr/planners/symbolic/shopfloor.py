@@ -48,6 +48,7 @@ from imr.planners.symbolic.shopfloor_words import (
     STAY_VERBS,
 )
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
+from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
@@ -77,11 +78,14 @@ class ShopFloorParser(RemarkParser):
             return VERBS[base]
         return PROCESS_NOUNS.get(w)
 
-    def _stays_clause(self, objects: list[Phrase], preps: list[Prep], start: int) -> Clause:
+    def _stays_clause(
+        self, objects: list[Phrase], preps: list[Prep], start: int, nothing: bool = False
+    ) -> Clause:
+        """A clause that keeps `objects` out of the job (`nothing`: a remark only)."""
         first = self.tokens[start]
         end = self.tokens[max(self.pos - 1, start)].end
         clause = Clause([], objects, preps, first.start, end, self.sentence, remark=True)
-        clause.stays = True
+        clause.stays = not nothing
         return clause
 
     def _skip_to_separator(self) -> None:
@@ -101,23 +105,19 @@ class ShopFloorParser(RemarkParser):
             (i for i, t in enumerate(self.tokens) if t.entity is None and t.word in (":", "-")),
             None,
         )
-        if end is None or end == 0 or end == len(self.tokens) - 1:
+        if end is None or end >= len(self.tokens) - 1:  # a line of its own: "WO 5520 / WZ-3"
+            end = len(self.tokens) if end is None else end
+            if not self._heading_words(self.tokens[:end]):
+                return None
+            self.notes.append(f"heading: {self.span_text(self.tokens[0].start, self.tokens[-1].end)!r}")
+            self.pos = len(self.tokens)
+            return []
+        if end == 0:
             return None
         head = self.tokens[:end]
-        if any(t.entity is not None and t.entity.kind != "machine" for t in head):
-            return None
         places = [t for t in head if t.entity is not None]
-        for i, t in enumerate(head):
-            if t.entity is not None or t.word in HEADING_WORDS or t.word.isdigit():
-                continue
-            if t.word in (",", "'s") or not t.is_word:
-                continue
-            if VERB_FORMS.get(t.word) and not (i and head[i - 1].word in DETERMINERS):
-                return None  # "Polish them: ..." is no heading
-            if t.word in PROCESS_NOUNS or self.vocab.unknown([t.word]) == []:
-                if not places:  # a scene word: "Sort list, sorting conveyor" names a place
-                    return None
-                continue
+        if not self._heading_words(head):
+            return None
         self.notes.append(f"heading: {self.span_text(head[0].start, head[-1].end)!r}")
         self.pos = end + 1
         if len(places) > 1:
@@ -127,6 +127,46 @@ class ShopFloorParser(RemarkParser):
             return [Prep("loc", "on", t.start, t.end,
                          [Phrase(t.start, t.end, t.text, entity=t.entity)], descriptive=True)]  # fmt: skip
         return []
+
+    def _nothing_else(self) -> Clause | None:
+        """'Nothing else to do on pallet A this shift', "that's all for them": no request."""
+        start = self.pos
+        if not (self.word() == "nothing" or (self.word() == "that" and self.word(1) == "'s"
+                                              and self.word(2) == "all")):  # fmt: skip
+            return None
+        end = self._segment_end()
+        if not harmless(self.tokens[start:end]):
+            return None
+        self.pos = end
+        return self._stays_clause([], [], start, nothing=True)
+
+    def _subject_pronoun(self) -> Phrase | None:
+        """'..., after that they go on the packing pallet', 'so it can go straight to ...':
+        a pronoun subject before its verb; the verb's object."""
+        if self.word() not in ("it", "they"):
+            return None
+        k = 1
+        while self.word(k) in MODALS | ADVERBS | {"can", "will", "'ll", "then", "both", "all"}:
+            k += 1
+        if not self.is_verb(k, ("base", "third")):
+            return None
+        ph = self.phrase()
+        self.pos += k - 1
+        return ph
+
+    @staticmethod
+    def _heading_words(head: list[Token]) -> bool:
+        """Whether `head` is only heading words ("Night shift", "For the morning crew"),
+        codes ("WO 4471", "WZ-3") and machines: it names no part and asks nothing."""
+        for t in head:
+            if t.entity is not None:
+                if t.entity.kind != "machine":
+                    return False
+                continue
+            code = any(c.isdigit() for c in t.text) or (t.text.isupper() and len(t.text) <= 4)
+            if not (t.word in HEADING_WORDS or code or not t.is_word or t.word == "'s"):
+                return False
+        return True
 
     def _declarative(self) -> Clause | None:
         """'Welder was down most of the night', 'F2 is out of flat', 'C3 came back from
@@ -150,8 +190,10 @@ class ShopFloorParser(RemarkParser):
         ):
             return None  # "Put it in QB-1, it's ...": an imperative before the statement
         words = {t.word for t in seg if t.entity is None}
-        if words & (LATER_WORDS | STAY_VERBS | {"hold", "->"}) or not harmless(seg):
-            return None
+        about_parts = first.entity is not None or first.word in ("it", "they", "them")
+        kept = LATER_WORDS | STAY_VERBS | {"hold"} if about_parts else frozenset()
+        if words & (kept | {"->"}) or not harmless(seg):
+            return None  # "The seals will be fitted later" keeps them out: not a remark
         if not self._machines_described(seg):
             return None
         objects = [
@@ -249,8 +291,14 @@ class ShopFloorParser(RemarkParser):
         elif w in ("never",) and self.word(1) in KEEP_VERBS:
             self.take()
             self.take()
-        elif w in ("hold", "skip", "not", "no", "leave", "keep") and self.starts_phrase(1):
+        elif w in ("hold", "skip", "not", "no", "leave", "keep", "but_not", "and_not") and (
+            self.starts_phrase(1)
+        ):
             self.take()
+            if w in ("skip", "no") and self._process_word(int(self.word() == "the")):
+                self.pos += 1 + int(self.word() == "the")  # "Skip the bevel": nothing to do
+                self._skip_to_separator()
+                return self._stays_clause([], [], start, nothing=True)
         else:
             return None
         if not self.starts_phrase():
