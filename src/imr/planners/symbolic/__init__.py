@@ -33,7 +33,7 @@ class SymbolicPlanner:
         parsed = parse(instruction, scene, vocab)
         resolver = Resolver(scene, vocab, parsed)
         intents = resolver.intents()
-        _kept_out(intents, resolver.fixed, parsed.forbidden)
+        _kept_out(intents, resolver.fixed, resolver.by_name, parsed.forbidden)
         routes = Router(scene, fixed=frozenset(resolver.fixed)).run(intents)
         if not any(routes.steps.values()):
             done = "; ".join(routes.notes) or "every goal already holds"
@@ -56,10 +56,19 @@ class SymbolicPlanner:
         )
 
 
-def _kept_out(intents: list[Intent], fixed: dict[str, str], forbidden: list[OperationType]) -> None:
-    """A part kept out of the job and asked for anyway, or a process forbidden and
-    asked for anyway: the instruction contradicts itself, and is refused."""
+def _kept_out(
+    intents: list[Intent],
+    fixed: dict[str, str],
+    by_name: set[str],
+    forbidden: list[OperationType],
+) -> None:
+    """Parts kept out of the job leave the descriptions that included them ("fit the
+    hinges ... not HNG-3"); one kept out and asked for by its id, or a process forbidden
+    and asked for anyway, is a contradiction, and refused."""
     for intent in intents:
+        kept = [w for w in intent.workpieces if w in fixed and w not in by_name]
+        if kept and len(kept) < len(intent.workpieces):
+            intent.workpieces = [w for w in intent.workpieces if w not in kept]
         for w in intent.workpieces:
             if w in fixed:
                 raise InstructionError(

@@ -52,6 +52,7 @@ from imr.planners.symbolic.tokens import sentences, tokenize
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
 
+_SUBJECT_MODALS = MODALS | frozenset({"can", "may", "could", "might", "would", "'ll"})
 _CAUSATIVES = frozenset({"use", "have", "let", "get", "make", "ask", "tell", "instruct"})
 
 
@@ -207,7 +208,7 @@ class _SentenceParser(ShopFloorParser):
                     self.take()
                 return topic, preps, ""  # "K1: polish, then ...", "B2 - chamfer it"
         modal = False
-        while self.word() in MODALS or self.word() in ADVERBS or self.word() in THEN_WORDS:
+        while self.word() in _SUBJECT_MODALS or self.word() in ADVERBS or self.word() in THEN_WORDS:
             modal = modal or self.word() in MODALS
             self.take()
         if modal and is_past_participle(self.word()):

@@ -87,6 +87,9 @@ class PhraseParser(WordClasses):
                     return True
             self.take()
             return True
+        if w in ("everything", "anything") and self.word(1) == "else":
+            self.take()  # "everything else": the others
+            w = "others"
         if w in ("the_rest", "others") or (w == "rest" and ph.determiner == "the"):
             ph.others = True
             ph.pronoun = "others"
@@ -180,10 +183,12 @@ class PhraseParser(WordClasses):
         while True:
             w = self.word()
             if w in DESCRIPTIVE:
+                save = self.pos
                 while self.word() in DESCRIPTIVE or self.word() in ADVERBS:
                     self.take()
                 if not self.is_prep():
-                    raise self.fail()
+                    self.pos = save  # "V1 and V2 still need ...": no place follows
+                    return ph
                 ph.modifiers.append(self.prep(descriptive=True))
             elif w in RELATIVES and self.word(1) in COPULAS:
                 self.take()

@@ -42,6 +42,7 @@ class Resolver(PlaceReader):
         #: workpieces the instruction keeps out of the job, and the sentence that says so
         self.fixed: dict[str, str] = {}
         self.acted: set[str] = set()  # workpieces an earlier clause asked something of
+        self.by_name: set[str] = set()  # workpieces a clause that asks something names by id
 
     def intents(self) -> list[Intent]:
         per_clause: list[list[Intent]] = []
@@ -267,6 +268,7 @@ class Resolver(PlaceReader):
         if intents:
             intents[0].checks = checks
         self.acted |= set(objects)
+        self.by_name |= {p.entity.id for p in clause.objects if p.entity is not None}
         self.ctx.mention(objects)
         if clause.gapped:  # "W1 to A and W2 to B, then polish them": them are both
             self.ctx.last = [*dict.fromkeys([*before, *objects])]

@@ -258,7 +258,10 @@ class ShopFloorParser(RemarkParser):
             or bool(set(words) & LATER_WORDS)
             or (w in _NOT | {"is", "are", "isn", "aren"} and bool(set(words) & (JOB_WORDS | LATER_WORDS | {"yet", "today", "touched", "today's"})))
         )  # fmt: skip
-        if not kept or (set(words) & set(GOAL_PREPS)):
+        goes = any(
+            w in GOAL_PREPS and not (w == "to" and nxt == "be") for w, nxt in zip(words, [*words[1:], ""])
+        )
+        if not kept or goes:
             self.pos = save
             return None
         place: list[Prep] = []
@@ -309,6 +312,10 @@ class ShopFloorParser(RemarkParser):
         except InstructionError:
             self.pos = start
             return None
+        if w in ("leave", "don", "do", "dont", "never") and all(
+            self.kind(p) == "machine" for p in objects
+        ):  # "Leave the infeed conveyor alone": what is on it
+            objects = [_on(p) for p in objects]
         if not all(self.kind(p) == "workpiece" or p.pronoun or p.others for p in objects):
             self.pos = start
             return None
@@ -409,3 +416,9 @@ class ShopFloorParser(RemarkParser):
             self.take()
             return True
         return False
+
+
+def _on(machine: Phrase) -> Phrase:
+    """'everything on <machine>', for "leave the infeed conveyor alone"."""
+    where = Prep("loc", "on", machine.start, machine.end, [machine], descriptive=True)
+    return Phrase(machine.start, machine.end, machine.text, pronoun="all", modifiers=[where])
