@@ -76,6 +76,9 @@ class PhraseParser(WordClasses):
 
     def _pronoun(self, ph: Phrase) -> bool:
         w = self.word()
+        if w in ("everything", "anything") and self.word(1) == "else":
+            self.take()  # "everything else": the others
+            w = "others"
         if w in PRONOUN_WORDS and not (w in DETERMINERS and ph.determiner):
             ph.pronoun = "each" if w == "each_one" else w
             if w in ("everything", "anything", "whatever"):
@@ -87,9 +90,6 @@ class PhraseParser(WordClasses):
                     return True
             self.take()
             return True
-        if w in ("everything", "anything") and self.word(1) == "else":
-            self.take()  # "everything else": the others
-            w = "others"
         if w in ("the_rest", "others") or (w == "rest" and ph.determiner == "the"):
             ph.others = True
             ph.pronoun = "others"

@@ -66,8 +66,8 @@ class Resolver(PlaceReader):
         """'leave them on the belt': a move there when an earlier clause worked on them
         (they are elsewhere by then); None when they stay where they are."""
         objects = self._objects(clause.objects, ref) or list(self.ctx.last)
-        if not objects or not set(objects) & self.acted:
-            return None
+        if not objects or not set(objects) & self.acted or set(objects) & set(self.fixed):
+            return None  # "not HNG-3 though, ... leave it on Table B": it stays
         if not set(objects) <= self.acted:
             raise InstructionError(
                 f"{where}: some of {', '.join(objects)} were worked on and some were not; "
