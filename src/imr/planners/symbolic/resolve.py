@@ -132,9 +132,10 @@ class Resolver(PlaceReader):
         if clause.topic is None:
             return None
         self.ctx.topic = None
-        ids = self._objects(clause.topic, ref)
-        for pp in clause.topic_preps:
-            ids = ref.restrict(ids, pp.targets, self.ctx, " ".join(p.text for p in clause.topic))
+        near = Places(
+            located=[(i, pp) for i in range(len(clause.topic)) for pp in clause.topic_preps]
+        )  # "The flange on the right rack goes ...": narrowed before it must be one
+        ids = self._objects(clause.topic, ref, near)
         self.ctx.mention(ids)
         return ids
 

@@ -316,7 +316,7 @@ class ShopFloorParser(RemarkParser):
             self.kind(p) == "machine" for p in objects
         ):  # "Leave the infeed conveyor alone": what is on it
             objects = [_on(p) for p in objects]
-        if not all(self.kind(p) == "workpiece" or p.pronoun or p.others for p in objects):
+        if not all(p.others or self._names_workpieces(p) for p in objects):
             self.pos = start
             return None
         places: list[Prep] = []

@@ -76,6 +76,7 @@ _NOT_NOUNS = (
     | LATER_WORDS
     | frozenset(
         {"come", "comes", "only", "untouched", "both", "not", "need", "needs", "wants", "want"}
+    | {"can", "could", "may", "might", "would", "'ll", "else"}
     )
 )
 
