@@ -168,6 +168,8 @@ class ClauseParser(PhraseParser):
                 self.take()
             elif self.is_prep():
                 clause.preps.append(self.prep(follows=len(clause.objects)))
+            elif clause.objects and clause.preps and self._state_relative(clause.objects[-1]):
+                pass  # "the shafts on CNV-1 that aren't polished yet": of the shafts
             elif (
                 w in PARTICLES  # "pick the plates up", "weld them together"
                 or w in ADVERBS

@@ -121,6 +121,7 @@ class _SentenceParser(ShopFloorParser):
                 continue
             shop = (
                 self._kept_object()
+                or self._give()
                 or self._nothing_else()
                 or self._declarative()
                 or self._bare_move()

@@ -28,7 +28,14 @@ from imr.planners.symbolic.function_words import (
     QUANTIFIERS,
     RELATIVES,
 )
-from imr.planners.symbolic.lexicon import PART_NOUNS, PROCESS_NOUNS, VERB_FORMS, VERBS, singular
+from imr.planners.symbolic.lexicon import (
+    PART_NOUNS,
+    PROCESS_NOUNS,
+    VERB_FORMS,
+    VERBS,
+    is_past_participle,
+    singular,
+)
 from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Phrase, Prep, Role
 from imr.planners.symbolic.wordclass import WordClasses
@@ -82,10 +89,10 @@ class PhraseParser(WordClasses):
         if w in PRONOUN_WORDS and not (w in DETERMINERS and ph.determiner):
             ph.pronoun = "each" if w == "each_one" else w
             if w in ("everything", "anything", "whatever"):
-                ph.pronoun = "all"
+                ph.pronoun, ph.free = "all", True
                 if self.is_content(1):  # "whatever flange is on the right rack"
                     self.take()
-                    ph.quantifier = "all"
+                    ph.quantifier, ph.pronoun = "all", None
                     self._body(ph)
                     return True
             self.take()
@@ -200,15 +207,43 @@ class PhraseParser(WordClasses):
                 ph.modifiers.append(self.prep(descriptive=True))
             elif w == "," and self.word(1) in ("which", "who") and self._aside():
                 continue  # "L3, which is misshapen, ...": a remark
-            elif self._belongs(ph):
+            elif self._belongs(ph) or self._state_relative(ph):
                 continue
-            elif w == "'s" and ph.pronoun and (self.word(1) in DESCRIPTIVE or self.is_prep(1)):
-                self.take()  # "whatever's sitting on the pallet"
+            elif ph.free and w in COPULAS | {"'s"} and (self.word(1) in DESCRIPTIVE or self.is_prep(1)):
+                self.take()  # "whatever's sitting on the pallet", "whatever flange is on ..."
+            elif ph.free and w in ("on", "in", "at", "from") and self.starts_phrase(1):
+                ph.modifiers.append(self.prep(descriptive=True))  # "whatever plates on P1"
             elif w in EXCEPT_WORDS and self.starts_phrase(1) and self.word(1) != "first":
                 self.take()
                 ph.excluded += self.phrases()
             else:
                 return ph
+
+    def _state_relative(self, ph: Phrase) -> bool:
+        """'that aren't polished yet', 'which have already been beveled', 'haven't been
+        chamfered yet' (after "whatever plates"): a state that narrows the phrase, as
+        "unpolished" or "beveled" would."""
+        k = 1 if self.word() in RELATIVES else 0
+        if not k and not ph.free:
+            return False
+        if (ph.entity is not None and ph.entity.kind != "workpiece") or (
+            ph.entity is None and self.kind(ph) == "machine"
+        ):
+            return False  # a state of the parts, not of a machine
+        aux = 0
+        negated = False
+        while self.word(k) in _AUX:
+            negated = negated or self.word(k) in ("'t", "not", "never")
+            aux, k = aux + 1, k + 1
+        participle = self.word(k)
+        if not aux or not is_past_participle(participle) or VERBS[VERB_FORMS[participle]] is T:
+            return False
+        k += 1
+        while self.word(k) in ("yet", "already", "before", "earlier"):
+            k += 1
+        self.pos += k
+        ph.words.insert(0, f"un{participle}" if negated else participle)
+        return True
 
     def _belongs(self, ph: Phrase) -> bool:
         """'that belong(s) to base plate 1', 'meant for it': parts joined onto that base."""
@@ -287,6 +322,13 @@ class PhraseParser(WordClasses):
         pp.end = self.tokens[self.pos - 1].end
         pp.said = self.span_text(pp.start, pp.end)
         return pp
+
+
+_AUX = frozenset(
+    "have has haven hasn 't not never been are aren is isn were was weren wasn already yet "
+    "still got gotten being".split()
+)
+T = OperationType.TRANSPORT
 
 
 def _base_process(word: str) -> bool:

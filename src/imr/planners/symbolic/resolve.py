@@ -21,7 +21,7 @@ from contextlib import suppress
 from imr.errors import InstructionError
 from imr.goals.intents import Intent
 from imr.planners.symbolic.context import Context
-from imr.planners.symbolic.lexicon import TO_BIN, words
+from imr.planners.symbolic.lexicon import NAMED_DESTINATION, TO_BIN, words
 from imr.planners.symbolic.places import PlaceReader, Places
 from imr.planners.symbolic.refer import Referrer
 from imr.planners.symbolic.scenewords import SceneWords
@@ -127,6 +127,21 @@ class Resolver(PlaceReader):
         if not (named or bins):
             raise InstructionError(f"'{verb}' in {where} needs a bin, and the scene has none")
         return named or bins
+
+    def _named_by(self, verb: str, where: str) -> list[str]:
+        """Where 'pack it' or 'bin it' puts a workpiece: the one machine named for it
+        ('Packing pallet', 'Quarantine bin'), or for 'bin' the scene's only bin."""
+        named = [
+            m.id
+            for m in self.scene.machines
+            if any(w.startswith(verb) for w in m.id.lower().replace("-", " ").split())
+        ]
+        if not named and verb == "bin":
+            named = [m.id for m in self.scene.machines if m.kind is MachineKind.BIN]
+        if len(named) != 1:
+            options = ", ".join(f"'{m}'" for m in named) or "no machine is named for it"
+            raise InstructionError(f"'{verb}' in {where} does not say where: {options}; name it")
+        return named
 
     def _topic(self, clause: Clause, ref: Referrer) -> list[str] | None:
         if clause.topic is None:
@@ -257,6 +272,8 @@ class Resolver(PlaceReader):
                 intent.partners = places.partners
                 if verb.base in TO_BIN and not intent.machines and not intent.partners:
                     intent.machines = self._bins(verb.base, where)  # "scrap it"
+                elif verb.base in NAMED_DESTINATION and not intent.machines:
+                    intent.machines, intent.one = self._named_by(verb.base, where), True
             else:
                 intent.machines = places.hints.get(op, []) or self._manner(verb, op)
                 intent.partners = places.partners if op in _WITH_PARTNER else []

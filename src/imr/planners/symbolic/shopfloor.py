@@ -406,6 +406,35 @@ class ShopFloorParser(RemarkParser):
         base = VERB_FORMS.get(word)
         return word in PROCESS_NOUNS or (base is not None and VERBS[base] is not T)
 
+    def _give(self) -> Clause | None:
+        """'give it a buff', 'give the flanges a quick polish': the process, on them."""
+        if self.word() not in ("give", "gave") or not self.starts_phrase(1):
+            return None
+        start = self.pos
+        self.take()
+        try:
+            objects = self.phrases()
+        except InstructionError:
+            self.pos = start
+            return None
+        if self.word() not in ("a", "an", "another"):
+            self.pos = start
+            return None
+        k = 1
+        while self.word(k) in ("quick", "light", "good", "final", "proper", "fresh", "new"):
+            k += 1
+        op = self._process_word(k)
+        if op is None:
+            self.pos = start
+            return None
+        t = self.tokens[self.pos + k]
+        self.pos += k + 1
+        base = VERB_FORMS.get(t.word, t.word)
+        verb = Verb(base, self.vocab.process_of(t.word, self.named_processes), t.text)
+        clause = Clause([verb], objects, [], self.tokens[start].start, t.end, self.sentence)
+        self._adjuncts(clause)
+        return clause
+
     def _step_extras(self) -> bool:
         """'only' after a step ('polish only'), 'no deburr' in a step list: nothing to do."""
         if self.word() in ("only", "just"):

@@ -33,6 +33,7 @@ class Phrase:
     modifiers: list[Prep] = field(default_factory=list)  # "clamped in the fixture"
     excluded: list[Phrase] = field(default_factory=list)  # "all plates except W2"
     belongs: Phrase | None = None  # "the gussets that belong to base plate 1"
+    free: bool = False  # "whatever ...": a relative clause may follow without "that"
     others: bool = False  # "the other plates", "the rest"
     until: Entity | None = None  # "W1 to W3", "W1-W3": the last of a range
     siblings: list[str] = field(default_factory=list)  # "table B and A": "a" names "table A"
