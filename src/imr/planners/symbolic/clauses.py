@@ -201,6 +201,8 @@ class ClauseParser(PhraseParser):
         self._trailing_subordinates(out, main)
 
     def _trailing_subordinates(self, out: Order, main: Clause) -> None:
+        if self.word() in ("after", "afterwards") and self.word(1) in ("", ",", ";"):
+            self.take()  # "Park it on the packing pallet after": then, as written
         while self.word() in SUBORDINATORS:
             relation = SUBORDINATORS[self.take().word]
             sub = self._subordinate(main)

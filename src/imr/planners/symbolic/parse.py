@@ -182,6 +182,8 @@ class _SentenceParser(ShopFloorParser):
                 self.robots = robots
                 return None, [], "robot"
             self.pos = save
+        if self.word() in ("could", "can", "would", "will") and self.starts_phrase(1):
+            self.take()  # "could V3 get a polish?": a request
         if self.is_verb() or self.word() in SUBORDINATORS or not self.starts_phrase():
             return None, [], ""
         save = self.pos

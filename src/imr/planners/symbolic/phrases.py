@@ -286,6 +286,9 @@ class PhraseParser(WordClasses):
                 seps += 1
             if seps and self.starts_phrase() and not self.is_verb() and not self.unknown_word():
                 nxt = self.phrase()
+                if self.word() in _FINITE:  # "Don't touch C3, that one was done": a new subject
+                    self.pos = save
+                    return out
                 gapping = alike and self.is_prep() and self.word() not in ("of", "for", "by")
                 kinds = {self.kind(nxt), self.kind(out[0])} - {None}
                 if not gapping and (not alike or len(kinds) < 2):
@@ -329,6 +332,7 @@ _AUX = frozenset(
     "still got gotten being".split()
 )
 T = OperationType.TRANSPORT
+_FINITE = frozenset("is are was were 's 're has have had got".split())
 
 
 def _base_process(word: str) -> bool:

@@ -10,22 +10,31 @@ asks for a process or names a destination is no remark, and is refused as usual.
 
 from __future__ import annotations
 
-from imr.planners.symbolic.function_words import CLAIMS, GOAL_PREPS, NEGATIONS
+from imr.planners.symbolic.function_words import CLAIMS, GOAL_PREPS, NEEDS, NEGATIONS
 from imr.planners.symbolic.lexicon import PROCESS_NOUNS, VERB_FORMS, VERBS, state_word, verb_form
 from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
 
 
+_PHRASE_STARTS = frozenset("the a an this that these those its their it them".split())
+
+
 def harmless(tokens: list[Token]) -> bool:
     """Whether the words of a remark ask for nothing."""
     denied = False
-    for t in tokens:
+    for i, t in enumerate(tokens):
         w = t.word
         if t.entity is not None:
             continue
         denied = denied or w in NEGATIONS or w in CLAIMS
-        if w in GOAL_PREPS:
+        after = tokens[i + 1] if i + 1 < len(tokens) else None
+        infinitive = w == "to" and after is not None and after.entity is None and (
+            after.word not in _PHRASE_STARTS
+        )  # "wants to have a look": no place
+        if w in GOAL_PREPS and not infinitive:
             return False  # "... to the belt": a move, not a remark
+        if w in NEEDS and not denied and not (after is not None and after.word in NEGATIONS | {"to"}):
+            return False  # "A1 only wants a fine finish": a request, not a remark
         base = VERB_FORMS.get(w)
         if base is not None and VERBS[base] is OperationType.TRANSPORT:
             if verb_form(w) in ("base", "third", "ing"):

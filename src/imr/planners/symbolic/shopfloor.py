@@ -135,7 +135,7 @@ class ShopFloorParser(RemarkParser):
                                               and self.word(2) == "all")):  # fmt: skip
             return None
         end = self._segment_end()
-        if not harmless(self.tokens[start:end]):
+        if any(VERB_FORMS.get(t.word) for t in self.tokens[start:end] if t.entity is None):
             return None
         self.pos = end
         return self._stays_clause([], [], start, nothing=True)
@@ -201,6 +201,12 @@ class ShopFloorParser(RemarkParser):
             for t in seg
             if t.entity is not None and t.entity.kind == "workpiece"
         ]
+        try:  # "The pump housings weren't started": what the next "them" means
+            subject = self.phrases()
+            if all(self._names_workpieces(p) for p in subject):
+                objects = subject
+        except InstructionError:
+            pass
         self.pos = end
         clause = Clause([], objects, [], first.start, seg[-1].end, self.sentence, remark=True)
         self.notes.append(f"remark: {self.span_text(first.start, seg[-1].end)!r}")
@@ -328,6 +334,7 @@ class ShopFloorParser(RemarkParser):
                     self.take()
             elif self.word() in LOC_PREPS and self.starts_phrase(1):
                 pp = self.prep(descriptive=True)
+                self._skip_to_separator()  # "... till tomorrow", "... for mornings"
                 clause = self._stays_clause(objects, [pp], start)
                 clause.leave = True  # stays if they are there already, else a move
                 return clause

@@ -72,7 +72,7 @@ STATE_VERBS = frozenset(
     words(
         "is are was were 's 're has have had got gets came come comes ran went ended arrived "
         "failed measured isn aren wasn weren hasn haven hadn didn doesn don been belongs belong "
-        "looks look seems seem"
+        "looks look seems seem wants want"
     )
 )
 #: Words that begin a heading: "Night shift:", "Heads up:", "WO 4471 -", "For the morning crew:".

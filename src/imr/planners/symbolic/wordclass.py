@@ -37,7 +37,7 @@ from imr.planners.symbolic.lexicon import (
     verb_form,
 )
 from imr.planners.symbolic.scenewords import SceneWords, trailing_number
-from imr.planners.symbolic.shopfloor_words import LATER_WORDS, STAY_VERBS
+from imr.planners.symbolic.shopfloor_words import LATER_WORDS, STATE_VERBS, STAY_VERBS
 from imr.planners.symbolic.syntax import Cursor, Phrase
 from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
@@ -74,9 +74,10 @@ _FUNCTION = (
 _NOT_NOUNS = (
     STAY_VERBS
     | LATER_WORDS
+    | STATE_VERBS
     | frozenset(
         {"come", "comes", "only", "untouched", "both", "not", "need", "needs", "wants", "want"}
-    | {"can", "could", "may", "might", "would", "'ll", "else"}
+    | {"can", "could", "may", "might", "would", "'ll", "else", "where", "till", "until"}
     )
 )
 
