@@ -132,7 +132,7 @@ POLISH = [
     case("cell", "Smooth W2 at Polishing table B.", route("W2", P1, TB, "polish")),
     case(
         "cell",
-        "Deburr the aluminium bracket on pallet 1 and drop it into the scrap bin.",
+        "Grind the aluminium bracket on pallet 1 and drop it into the scrap bin.",
         route("W3", P1, TA, "polish", BIN),
     ),
     case(
@@ -203,11 +203,6 @@ MOVE = [
     ),
     case("cell", "Unload W1 from pallet 1 onto pallet 2.", route("W1", P1, "> Pallet 2")),
     case("cell", "Lay W4 on the welding table.", route("W4", P2, WT)),
-    case(
-        "cell",
-        "Deliver W1 to the welding table, then to the conveyor belt.",
-        route("W1", P1, WT, BELT),
-    ),
     case("cell", "Transfer W1 via the welding table to the belt.", route("W1", P1, WT, BELT)),
     case(
         "cell",
@@ -490,11 +485,6 @@ MORE = [
     ),
     case("cell", "Move the unpolished brackets to the scrap bin.", route("W3", P1, WT, BIN)),
     case("cell", "Move W1 to the second pallet.", route("W1", P1, "> Pallet 2")),
-    case(
-        "cell",
-        "Move W1 from pallet 1 to the welding table, and then back to pallet 1.",
-        route("W1", P1, WT, "> Pallet 1"),
-    ),
     case("cell", "Polish W1 with polishing table B.", route("W1", P1, TB, "polish")),
     case("cell", "Polish and then weld W1.", route("W1", P1, TA, "polish", WT, "weld")),
     case("cell", "Take W1 off the pallet and onto the welding table.", route("W1", P1, WT)),
@@ -977,7 +967,19 @@ REFUSALS = [
     (
         "cell",
         "Do not move W1.",
-        f"cannot understand 'Do' in \"Do not move W1\": {ACTIONS}; {HINT}",
+        "nothing to do for 'Do not move W1.': every goal already holds",
+    ),
+    (  # a stop at a processing machine with nothing done there: the process, or not?
+        "cell",
+        "Deliver W1 to the welding table, then to the conveyor belt.",
+        "W1 is sent to 'Welding table', which does weld, and on again with nothing done "
+        "there; say 'weld it on Welding table' or leave the stop out",
+    ),
+    (
+        "cell",
+        "Move W1 from pallet 1 to the welding table, and then back to pallet 1.",
+        "W1 is sent to 'Welding table', which does weld, and on again with nothing done "
+        "there; say 'weld it on Welding table' or leave the stop out",
     ),
     (
         "cell",
@@ -994,6 +996,11 @@ REFUSALS = [
         "Move W3 to the polishing table.",
         "the destination in \"Move W3 to the polishing table\" could be 'Polishing table A' or "
         "'Polishing table B'; name one",
+    ),
+    (  # a cell that bevels and polishes: deburring could be either
+        "cell",
+        "Deburr the aluminium bracket on pallet 1.",
+        "'deburr' could mean bevel or polish in this cell; say which (for example 'bevel ...')",
     ),
 ]
 

@@ -128,13 +128,31 @@ def _split_ranges(tokens: list[Token], names: dict[tuple[str, ...], Entity]) -> 
     return out
 
 
+_ITEM = re.compile(r":|->|=>|\u2192|\s[-\u2013\u2014>|]\s|^\s*[-*\u2022]")
+
+
+def _line_breaks(text: str) -> set[int]:
+    """Where a newline ends a sentence: between lines of a work order or a list ("L1 -
+    deburr - pallet 1", "K1: polish"), not where a sentence is merely wrapped."""
+    lines = text.split("\n")
+    breaks: set[int] = set()
+    at = 0
+    for before, after in zip(lines, lines[1:], strict=False):
+        at += len(before)
+        if _ITEM.search(before) or _ITEM.search(after):
+            breaks.add(at)
+        at += 1
+    return breaks
+
+
 def tokenize(text: str, scene: Scene) -> list[Token]:
     names = scene_names(scene)
     raw: list[Token] = []
+    breaks = _line_breaks(text)
     for m in _TOKEN.finditer(text):
         if m.group() in QUOTES:
             continue
-        if raw and "\n" in text[raw[-1].end : m.start()]:  # a line of a work order ends
+        if raw and any(raw[-1].end <= b < m.start() for b in breaks):  # a work-order line ends
             raw.append(Token("\n", ";", raw[-1].end, raw[-1].end))
         word = SIGNS.get(m.group()) or normalise(m.group())
         raw.append(Token(m.group(), word, m.start(), m.end()))
