@@ -27,6 +27,7 @@ from imr.planners.symbolic.lexicon import (
 )
 from imr.planners.symbolic.phrases import PhraseParser
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Role, Verb
+from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
 
 _CONNECTIVES = THEN_WORDS | BEFORE_THAT | ADVERBS | {",", ":", "-", "and", "but", "so", "first"}
@@ -80,18 +81,43 @@ class ClauseParser(PhraseParser):
     def repeat(self) -> Clause | None:
         """'do the same for V2', 'repeat this for W3', 'likewise for the brackets'."""
         w = self.word()
+        again = int(w in ("same", "the_same") and self.word(1) == "again")  # "same again for"
         if w not in REPEATS or (
             w in ("repeat", "same", "likewise", "the_same")
-            and not (self.word(1) in ("for", "with") or w == "repeat")
+            and not (self.word(1 + again) in ("for", "with") or w == "repeat")
         ):
             return None
         start = self.take()
+        self.pos += again
         if self.word() in ("for", "with", "to"):
             self.take()
         if not self.starts_phrase():
             raise self.fail()
         objects = self.phrases()
+        return self.repeated(objects, start)
+
+    def repeated(self, objects: list[Phrase], start: Token) -> Clause:
+        """The repeat for `objects`, with the base they go onto if one follows: '..., on
+        H2', ', Housing 2' (checked against the scene, never a new pairing)."""
         clause = Clause([], objects, [], start.start, start.end, self.sentence, repeat=True)
+        save = self.pos
+        if self.word() == ",":
+            self.take()
+        if self.word() in ("on", "onto", "into", "to", "in"):
+            self.take()
+        if self.starts_phrase() and save < self.pos or self.word() in ("on", "onto"):
+            try:
+                base = self.phrase()
+            except InstructionError:
+                base = None
+            if base is not None and self.kind(base) == "workpiece" and (
+                self.at_end() or self.word() in (",", ";")
+            ):
+                clause.preps = [Prep("goal", "onto", base.start, base.end, [base])]
+            else:
+                self.pos = save
+        else:
+            self.pos = save
         clause.end = self.tokens[self.pos - 1].end
         return clause
 
@@ -223,8 +249,8 @@ class ClauseParser(PhraseParser):
         if start is None:
             return None
         objects = self.phrases() if self.starts_phrase() else []
-        while self.word() in COPULAS or self.word() in MODALS:
-            self.take()
+        while self.word() in COPULAS or self.word() in MODALS or self.word() in ("'s", "'re"):
+            self.take()  # "before it's welded onto the frame"
         if objects and self.word() in NEUTRAL_ADJECTIVES:  # "when a flange is done"
             end = self.take()
             return Clause([], objects, [], start.start, end.end, self.sentence, remark=True)
@@ -250,6 +276,7 @@ class ClauseParser(PhraseParser):
         save = self.pos
         before = self._connectives()
         more = self.starts_phrase() and not self.is_verb() and not self.unknown_word()
+        more = more and not (is_past_participle(self.word()) and self.is_prep(1))  # "fitted into"
         more = more and bool(main.preps or main.objects)
         if self.word() in PARTICLES and self.is_prep(1):  # "..., then back to the belt"
             self.take()

@@ -195,6 +195,12 @@ class _SentenceParser(ShopFloorParser):
         after = self.pos
         parts = all(self._names_workpieces(p) for p in topic)
         if parts:
+            if self.word() == ":" and self.word(1) in ("same", "the_same", "likewise", "ditto"):
+                self.take()
+            if self.word() in ("same", "the_same", "likewise", "ditto", "too"):
+                self.take()  # "K2 likewise, onto H2", "Cover 2: same, Housing 2"
+                self.pending = self.repeated(topic, self.tokens[save])
+                return None, [], "remark"
             kept = self._kept_subject(topic, preps, save)  # "B2 stays on Pallet A"
             if kept is not None:
                 self.pending = kept

@@ -39,6 +39,9 @@ def harmless(tokens: list[Token]) -> bool:
         if base is not None and VERBS[base] is OperationType.TRANSPORT:
             if verb_form(w) in ("base", "third", "ing"):
                 return False
+            before = {x.word for x in tokens[max(0, i - 3) : i]}
+            if not denied and "be" in before:
+                return False  # "K3 is to be scrapped", "it has to be moved": a request
         elif (base is not None or w in PROCESS_NOUNS or state_word(w)) and not denied:
             return False
     return True

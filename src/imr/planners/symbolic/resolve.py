@@ -78,16 +78,29 @@ class Resolver(PlaceReader):
         return [Intent(T, objects, where, "leave", dest, one=len(dest) == 1)]
 
     def _repeat(self, index: int, done: list[list[Intent]], ref: Referrer) -> list[Intent]:
-        """'... then do the same for V2': the clauses of this sentence so far (or of the
-        sentence before), in their order, for other workpieces."""
+        """'... then do the same for V2': the clauses of this sentence so far (or all that
+        was asked of the workpieces of the sentence before), in their order, for others."""
         clauses = self.parsed.clauses
         here = clauses[index].sentence
         earlier = [i for i in range(index) if clauses[i].sentence == here and not clauses[i].repeat]
-        if not earlier:
-            earlier = [i for i in range(index) if clauses[i].sentence == here - 1]
+        if not earlier:  # all that was asked of the workpieces the sentence before was about
+            before = {w for i in range(index) if clauses[i].sentence == here - 1 for x in done[i]
+                      for w in x.workpieces}  # fmt: skip
+            earlier = [
+                i for i in range(index)
+                if not clauses[i].repeat and any(set(x.workpieces) & before for x in done[i])
+            ]  # fmt: skip
         if not earlier:
             raise InstructionError(f"{ref.where} repeats nothing said before it")
         objects = self._objects(clauses[index].objects, ref)
+        for pp in clauses[index].preps:  # "same again for K2, on H2": its own base, checked
+            bases = set(ref.refer(pp.targets[0], self.ctx).ids)
+            wrong = [w for w in objects if self.scene.workpieces_by_id[w].assemble_onto not in bases]
+            if wrong:
+                raise InstructionError(
+                    f"{ref.where} puts {', '.join(wrong)} onto {pp.targets[0].text}, but the "
+                    "scene joins it onto another part"
+                )
         copies: list[Intent] = []
         for i in (i for i in self.parsed.order if i in earlier):
             for old in done[i]:

@@ -146,7 +146,7 @@ class ShopFloorParser(RemarkParser):
         if self.word() not in ("it", "they"):
             return None
         k = 1
-        while self.word(k) in MODALS | ADVERBS | {"can", "will", "'ll", "then", "both", "all"}:
+        while self.word(k) in MODALS | ADVERBS | {"can", "will", "'ll", "then", "both", "all", "only"}:
             k += 1
         if not self.is_verb(k, ("base", "third")):
             return None
