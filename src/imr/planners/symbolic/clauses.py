@@ -7,6 +7,7 @@ from __future__ import annotations
 from imr.errors import InstructionError
 from imr.planners.symbolic.function_words import (
     ADVERBS,
+    EXCEPT_WORDS,
     BEFORE_THAT,
     COPULAS,
     MODALS,
@@ -275,6 +276,9 @@ class ClauseParser(PhraseParser):
         """'Move W1 to table 1 and W2 to table 2': the verbs again, for other objects."""
         save = self.pos
         before = self._connectives()
+        if self.word() in ("all", "everything") and self.word(1) in EXCEPT_WORDS:
+            self.pos = save  # "..., all except A2": an exception, not more work
+            return False
         more = self.starts_phrase() and not self.is_verb() and not self.unknown_word()
         more = more and not (is_past_participle(self.word()) and self.is_prep(1))  # "fitted into"
         more = more and bool(main.preps or main.objects)

@@ -281,12 +281,19 @@ class PhraseParser(WordClasses):
         while True:
             save = self.pos
             seps = 0
+            commas_only = True
             while self.word() in {",", "then"} | COORDINATORS:
+                commas_only = commas_only and self.word() == ","
                 self.take()
                 seps += 1
+            if not seps and self.is_entity() and out[-1].entity is not None and (
+                self.tok().entity.kind == out[-1].entity.kind == "workpiece"  # type: ignore[union-attr]
+            ):
+                out.append(self.phrase())  # "Flat bars F1 F2: ...": a list without commas
+                continue
             if seps and self.starts_phrase() and not self.is_verb() and not self.unknown_word():
                 nxt = self.phrase()
-                if self.word() in _FINITE:  # "Don't touch C3, that one was done": a new subject
+                if commas_only and self.word() in _FINITE:  # "C3, that one was done": a subject
                     self.pos = save
                     return out
                 gapping = alike and self.is_prep() and self.word() not in ("of", "for", "by")

@@ -25,6 +25,7 @@ from __future__ import annotations
 from imr.errors import InstructionError
 from imr.planners.symbolic.function_words import (
     ADVERBS,
+    EXCEPT_WORDS,
     DETERMINERS,
     GOAL_PREPS,
     LOC_PREPS,
@@ -297,6 +298,17 @@ class ShopFloorParser(RemarkParser):
             self.take()
             if self.word() in ("with", "on"):
                 self.take()
+        elif (w in ("all", "everything") and self.word(1) in EXCEPT_WORDS) or (
+            w in EXCEPT_WORDS and self.starts_phrase(1)
+        ):  # "..., all except A2", "except L2": out of what was just asked
+            self.pos += 1 if w in EXCEPT_WORDS else 2
+            objects = self.phrases()
+            if not all(self._names_workpieces(p) for p in objects):
+                self.pos = start
+                return None
+            if self.word() == "," and self.word(1) in ("which", "who"):
+                self._aside()  # "..., which stays on pallet A"
+            return self._stays_clause(objects, [], start)
         elif w in ("never",) and self.word(1) in KEEP_VERBS:
             self.take()
             self.take()
