@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
+from typing import Any
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -20,6 +21,7 @@ from imr.goals.compile import compile_goals
 from imr.goals.models import GoalSpec
 from imr.plan.models import Operation, Precedence, TaskPlan
 from imr.scene import Scene
+from imr.vocabulary import OperationType
 from tests.strategies import random_cells
 
 EXAMPLE = Path(__file__).parents[1] / "src/imr/examples/polishing/scene.json"
@@ -29,10 +31,13 @@ def _scene() -> Scene:
     return Scene.model_validate_json(EXAMPLE.read_text())
 
 
-def _plan(*ops: tuple[str, str, str, str | None]) -> TaskPlan:
+Step = tuple[str, str, str, str | None]
+
+
+def _plan(*ops: Step) -> TaskPlan:
     """Operations (type, workpiece, machine_1, machine_2), chained per workpiece."""
     operations = [
-        Operation(id=f"O{i}", type=t, workpiece=w, machine_1=m1, machine_2=m2)  # type: ignore[arg-type]
+        Operation(id=f"O{i}", type=OperationType(t), workpiece=w, machine_1=m1, machine_2=m2)
         for i, (t, w, m1, m2) in enumerate(ops, 1)
     ]
     chains: dict[str, list[str]] = {}
@@ -74,7 +79,7 @@ def test_the_plan_that_does_exactly_the_goal_passes() -> None:
         ),
     ],
 )
-def test_a_plan_that_does_more_or_less_is_wrong(ops: tuple, why: str) -> None:
+def test_a_plan_that_does_more_or_less_is_wrong(ops: tuple[Step, ...], why: str) -> None:
     problems = end_state_problems(_scene(), GOAL, _plan(*ops))
     assert any(why in p for p in problems), problems
 
@@ -91,7 +96,7 @@ def test_stays_and_no_destination_are_strict() -> None:
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_cells())
-def test_compiled_goals_pass_the_grader(cell: tuple[Scene, dict]) -> None:
+def test_compiled_goals_pass_the_grader(cell: tuple[Scene, dict[str, Any]]) -> None:
     """The router's plan for a spec reaches it: grader and router agree on random cells."""
     scene, raw = cell
     spec = GoalSpec.model_validate(raw)
@@ -102,7 +107,7 @@ def test_compiled_goals_pass_the_grader(cell: tuple[Scene, dict]) -> None:
     assert end_state_problems(scene, spec, plan) == []
 
 
-def _batch(tmp_path: Path, task: dict) -> Path:
+def _batch(tmp_path: Path, task: dict[str, Any]) -> Path:
     root = tmp_path / "paraphrase"
     (root / "b" / "tasks").mkdir(parents=True)
     (root / "b" / "scenes").mkdir()
@@ -111,7 +116,7 @@ def _batch(tmp_path: Path, task: dict) -> Path:
     return root
 
 
-def _task(**changes: object) -> dict:
+def _task(**changes: object) -> dict[str, Any]:
     task = {
         "id": "t-1",
         "scene": "cell",

@@ -10,6 +10,8 @@ naming the words; it never guesses. What it understood is returned as goals.
 
 from __future__ import annotations
 
+import itertools
+
 from imr.errors import InstructionError, InternalError
 from imr.goals.compile import describe_operation, plan_from_routes, unable
 from imr.goals.intents import Intent
@@ -92,7 +94,7 @@ def _no_idle_stops(scene: Scene, plan: TaskPlan, intents: list[Intent]) -> None:
     by_id = plan.operations_by_id
     for entry in plan.precedence:
         ops = [by_id[o] for o in entry.operations]
-        for here, after in zip(ops, ops[1:], strict=False):
+        for here, after in itertools.pairwise(ops):
             stop = here.machine_2
             if here.type is T and after.type is T and (entry.workpiece, stop) in named:
                 does = [o.value for o in scene.machines_by_id[stop or ""].operations if o is not T]

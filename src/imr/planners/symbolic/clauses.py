@@ -7,9 +7,9 @@ from __future__ import annotations
 from imr.errors import InstructionError
 from imr.planners.symbolic.function_words import (
     ADVERBS,
-    EXCEPT_WORDS,
     BEFORE_THAT,
     COPULAS,
+    EXCEPT_WORDS,
     MODALS,
     PARTICLES,
     PREP_PARTICLES,
@@ -106,13 +106,15 @@ class ClauseParser(PhraseParser):
             self.take()
         if self.word() in ("on", "onto", "into", "to", "in"):
             self.take()
-        if self.starts_phrase() and save < self.pos or self.word() in ("on", "onto"):
+        if (self.starts_phrase() and save < self.pos) or self.word() in ("on", "onto"):
             try:
                 base = self.phrase()
             except InstructionError:
                 base = None
-            if base is not None and self.kind(base) == "workpiece" and (
-                self.at_end() or self.word() in (",", ";")
+            if (
+                base is not None
+                and self.kind(base) == "workpiece"
+                and (self.at_end() or self.word() in (",", ";"))
             ):
                 clause.preps = [Prep("goal", "onto", base.start, base.end, [base])]
             else:

@@ -127,6 +127,7 @@ MULTIWORD: tuple[tuple[str, ...], ...] = (
             "we need to",
             "you need to",
             "ready to go",
+            "by hand",
             "seam weld",
             "seam welds",
             "seam welding",
@@ -171,7 +172,8 @@ ADVERBS = (
             "as_they_come right_away straight_away straight directly one_after_the_other "
             "one_after_another carefully gently thoroughly "
             "properly precisely neatly safely quickly "
-            "smoothly immediately now also just simply one_by_one one_at_a_time in_turn in_parallel "
+            "smoothly immediately now also just simply one_by_one one_at_a_time in_turn "
+            "in_parallel "
             "simultaneously at_the_same_time individually separately as_well too completely fully "
             "i_want_you_to i_would_like_you_to i_d_like_you_to could_you can_you would_you "
             "you_should we_need_to you_need_to"
@@ -219,6 +221,6 @@ MODALS = frozenset(
 #: process named in a remark must be denied or claimed done, else it is no remark.
 NEGATIONS = frozenset(words("no not n't without never none nothing neither nor"))
 CLAIMS = frozenset(
-    words("already was were been came come comes arrived arrives pre upstream got")
+    words("already was were been came come comes arrived arrives pre upstream got by_hand")
 )
 NEEDS = frozenset(words("need needs require requires want wants"))

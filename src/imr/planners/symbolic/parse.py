@@ -33,8 +33,8 @@ from imr.errors import InstructionError
 from imr.planners.symbolic.clauses import Order
 from imr.planners.symbolic.function_words import (
     ADVERBS,
-    GOAL_PREPS,
     EXCEPT_WORDS,
+    GOAL_PREPS,
     MODALS,
     ORDINALS,
     SUBORDINATORS,
@@ -86,7 +86,6 @@ class _SentenceParser(ShopFloorParser):
             out.add(heading, before_last=before)
             before = False
         robots = self.robots
-        first_clause = len(out.clauses)
         fresh = mode != "needs"
         while not self.at_end():
             save = self.pos
@@ -278,9 +277,8 @@ def parse(text: str, scene: Scene, vocab: SceneWords) -> Parsed:
         parser = _SentenceParser(text, sentence, index, vocab)
         parser.parse(out, forbidden)
         notes += parser.notes
-    if not out.clauses or all(c.remark for c in out.clauses):
-        if not any(c.stays for c in out.clauses):
-            raise InstructionError(
-                "the instruction has no action: say what to do with which workpieces"
-            )
+    if all(c.remark and not c.stays for c in out.clauses):
+        raise InstructionError(
+            "the instruction has no action: say what to do with which workpieces"
+        )
     return Parsed(text, out.clauses, out.order, spans, notes, forbidden)

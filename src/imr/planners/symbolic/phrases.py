@@ -209,7 +209,11 @@ class PhraseParser(WordClasses):
                 continue  # "L3, which is misshapen, ...": a remark
             elif self._belongs(ph) or self._state_relative(ph):
                 continue
-            elif ph.free and w in COPULAS | {"'s"} and (self.word(1) in DESCRIPTIVE or self.is_prep(1)):
+            elif (
+                ph.free
+                and w in COPULAS | {"'s"}
+                and (self.word(1) in DESCRIPTIVE or self.is_prep(1))
+            ):
                 self.take()  # "whatever's sitting on the pallet", "whatever flange is on ..."
             elif ph.free and w in ("on", "in", "at", "from") and self.starts_phrase(1):
                 ph.modifiers.append(self.prep(descriptive=True))  # "whatever plates on P1"
@@ -248,9 +252,10 @@ class PhraseParser(WordClasses):
     def _belongs(self, ph: Phrase) -> bool:
         """'that belong(s) to base plate 1', 'meant for it': parts joined onto that base."""
         k = 1 if self.word() in RELATIVES else 0
-        if self.word(k) in ("belongs", "belong") and self.word(k + 1) in ("to", "on", "onto", "with"):
-            k += 2
-        elif self.word(k) == "meant" and self.word(k + 1) == "for":
+        if (
+            self.word(k) in ("belongs", "belong")
+            and self.word(k + 1) in ("to", "on", "onto", "with")
+        ) or (self.word(k) == "meant" and self.word(k + 1) == "for"):
             k += 2
         else:
             return False
@@ -286,8 +291,13 @@ class PhraseParser(WordClasses):
                 commas_only = commas_only and self.word() == ","
                 self.take()
                 seps += 1
-            if not seps and self.is_entity() and out[-1].entity is not None and (
-                self.tok().entity.kind == out[-1].entity.kind == "workpiece"  # type: ignore[union-attr]
+            if (
+                not seps
+                and self.is_entity()
+                and out[-1].entity is not None
+                and (
+                    self.tok().entity.kind == out[-1].entity.kind == "workpiece"  # type: ignore[union-attr]
+                )
             ):
                 out.append(self.phrase())  # "Flat bars F1 F2: ...": a list without commas
                 continue
@@ -327,7 +337,7 @@ class PhraseParser(WordClasses):
             self.pos = save  # "for the next cycle": a purpose, not followed
             while not self.at_end() and self.word() not in (",", "and", "then", ":"):
                 if self.word() in PROCESS_NOUNS or _base_process(self.word()):
-                    raise self.fail()  # a purpose that asks for a process is not dropped
+                    raise self.fail() from None  # a purpose asking for a process: not dropped
                 self.take()
         pp.end = self.tokens[self.pos - 1].end
         pp.said = self.span_text(pp.start, pp.end)
@@ -335,11 +345,33 @@ class PhraseParser(WordClasses):
 
 
 _AUX = frozenset(
-    "have has haven hasn 't not never been are aren is isn were was weren wasn already yet "
-    "still got gotten being".split()
+    [
+        "have",
+        "has",
+        "haven",
+        "hasn",
+        "'t",
+        "not",
+        "never",
+        "been",
+        "are",
+        "aren",
+        "is",
+        "isn",
+        "were",
+        "was",
+        "weren",
+        "wasn",
+        "already",
+        "yet",
+        "still",
+        "got",
+        "gotten",
+        "being",
+    ]
 )
 T = OperationType.TRANSPORT
-_FINITE = frozenset("is are was were 's 're has have had got".split())
+_FINITE = frozenset(["is", "are", "was", "were", "'s", "'re", "has", "have", "had", "got"])
 
 
 def _base_process(word: str) -> bool:

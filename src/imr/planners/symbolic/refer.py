@@ -16,7 +16,13 @@ from imr.errors import InstructionError
 from imr.goals.joins import assemblies, base_and_parts
 from imr.goals.text import listing
 from imr.planners.symbolic.context import Context
-from imr.planners.symbolic.lexicon import GENERIC_WORKPIECE_NOUNS, PART_NOUNS, is_plural, singular, state_word
+from imr.planners.symbolic.lexicon import (
+    GENERIC_WORKPIECE_NOUNS,
+    PART_NOUNS,
+    is_plural,
+    singular,
+    state_word,
+)
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Phrase, Prep, not_understood
 from imr.scene.models import Scene
@@ -72,13 +78,19 @@ class Referrer:
                 gone = set(self.refer(ex, ctx).ids)
                 ids = [w for w in ids if w not in gone]
             return Ref("workpieces", self._belonging(ph, ids, ctx))
-        if ph.of is not None and ph.words and (
-            singular(ph.words[-1]) in GENERIC_WORKPIECE_NOUNS or self._names_workpiece(ph.words)
+        if (
+            ph.of is not None
+            and ph.words
+            and (
+                singular(ph.words[-1]) in GENERIC_WORKPIECE_NOUNS or self._names_workpiece(ph.words)
+            )
         ):
             owners = self.refer(ph.of, ctx)  # "Hub 2's parts": those that go onto Hub 2
             if owners.kind == "workpieces":
                 base = self.vocab.workpieces_matching(ph.words) or []
-                ids = [w for w in base if self.scene.workpieces_by_id[w].assemble_onto in owners.ids]
+                ids = [
+                    w for w in base if self.scene.workpieces_by_id[w].assemble_onto in owners.ids
+                ]
                 if not ids:
                     raise self._no_workpiece(ph.text)
                 return Ref("workpieces", ids)

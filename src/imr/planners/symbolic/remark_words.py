@@ -15,8 +15,9 @@ from imr.planners.symbolic.lexicon import PROCESS_NOUNS, VERB_FORMS, VERBS, stat
 from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
 
-
-_PHRASE_STARTS = frozenset("the a an this that these those its their it them".split())
+_PHRASE_STARTS = frozenset(
+    ["the", "a", "an", "this", "that", "these", "those", "its", "their", "it", "them"]
+)
 
 
 def harmless(tokens: list[Token]) -> bool:
@@ -28,12 +29,19 @@ def harmless(tokens: list[Token]) -> bool:
             continue
         denied = denied or w in NEGATIONS or w in CLAIMS
         after = tokens[i + 1] if i + 1 < len(tokens) else None
-        infinitive = w == "to" and after is not None and after.entity is None and (
-            after.word not in _PHRASE_STARTS
+        infinitive = (
+            w == "to"
+            and after is not None
+            and after.entity is None
+            and (after.word not in _PHRASE_STARTS)
         )  # "wants to have a look": no place
         if w in GOAL_PREPS and not infinitive:
             return False  # "... to the belt": a move, not a remark
-        if w in NEEDS and not denied and not (after is not None and after.word in NEGATIONS | {"to"}):
+        if (
+            w in NEEDS
+            and not denied
+            and not (after is not None and after.word in NEGATIONS | {"to"})
+        ):
             return False  # "A1 only wants a fine finish": a request, not a remark
         base = VERB_FORMS.get(w)
         if base is not None and VERBS[base] is OperationType.TRANSPORT:

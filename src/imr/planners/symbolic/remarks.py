@@ -55,8 +55,10 @@ class RemarkParser(ClauseParser):
                 self.take()
         verbs: list[Verb] = []
         noun = self.tokens[self.pos - 1].word in ("a", "an", "another")  # "wants a lap"
-        while (w := self.word()) in PROCESS_NOUNS or is_past_participle(w) or (
-            noun and VERB_FORMS.get(w) == w and VERBS[w] is not OperationType.TRANSPORT
+        while (
+            (w := self.word()) in PROCESS_NOUNS
+            or is_past_participle(w)
+            or (noun and VERB_FORMS.get(w) == w and VERBS[w] is not OperationType.TRANSPORT)
         ):
             base = VERB_FORMS.get(w, {"assembly": "assemble"}.get(w, w))
             if VERBS.get(base) is OperationType.TRANSPORT:

@@ -95,7 +95,9 @@ class Resolver(PlaceReader):
         objects = self._objects(clauses[index].objects, ref)
         for pp in clauses[index].preps:  # "same again for K2, on H2": its own base, checked
             bases = set(ref.refer(pp.targets[0], self.ctx).ids)
-            wrong = [w for w in objects if self.scene.workpieces_by_id[w].assemble_onto not in bases]
+            wrong = [
+                w for w in objects if self.scene.workpieces_by_id[w].assemble_onto not in bases
+            ]
             if wrong:
                 raise InstructionError(
                     f"{ref.where} puts {', '.join(wrong)} onto {pp.targets[0].text}, but the "

@@ -3,18 +3,23 @@
 Each construction is a method below, named in this table, with its tests in
 tests/test_planner_shopfloor.py:
 
-| construction       | example                                              | reads as                      |
-|--------------------|------------------------------------------------------|-------------------------------|
-| heading            | "Night shift: ...", "WO 4471 - ..."                  | nothing (noted)               |
-| place heading      | "On PAL-IN, deburr the housings ..."                 | the parts there               |
-| declarative remark | "Welder was down most of the night, ..."             | nothing; names for pronouns   |
-| claim              | "A3 - chamfered by hand already, move ..."           | nothing                       |
-| kept subject       | "B2 stays on Pallet A", "K1 can wait", "H3 is on hold"| B2 is not touched            |
-| kept object        | "Don't touch C3", "leave the rest alone", "not HNG-3"| C3 is not touched            |
-| deferred           | "The seals will be fitted later", "Gussets: tomorrow"| not touched                   |
-| forbidden process  | "No welding yet."                                    | no weld anywhere              |
-| bare destination   | "... -> CNV-2", "polish, then outfeed conveyor"      | a move there                  |
-| work-order step    | "polish only", "no deburr"                           | the step; nothing             |
+| construction       | example                                       | reads as                  |
+|--------------------|-----------------------------------------------|---------------------------|
+| heading            | "Night shift: ...", "WO 4471 - ..."           | nothing (noted)           |
+| place heading      | "On PAL-IN, deburr the housings ..."          | the parts there           |
+| declarative remark | "Welder was down most of the night, ..."      | nothing; names for "it"   |
+| claim              | "A3 - chamfered by hand already, ..."         | nothing                   |
+| kept subject       | "B2 stays on Pallet A", "H3 is on hold"       | B2 is not touched (keep)  |
+| kept object        | "Don't touch C3", "leave the rest alone"      | C3 is not touched (keep)  |
+| exception          | "..., all except A2", "not HNG-3 though"      | A2 is not touched (keep)  |
+| deferred           | "The seals will be fitted later"              | not touched (keep)        |
+| forbidden process  | "No welding yet."                             | no weld anywhere (keep)   |
+| bare destination   | "... -> CNV-2", "polish, then outfeed conveyor"| a move there             |
+| light verb         | "give it a buff", "V3 gets a polish"          | the process               |
+| subject pronoun    | "..., after that they go on the pallet"       | a move of them            |
+| work-order step    | "polish only", "no deburr"                    | the step; nothing         |
+
+(keep): in `imr.planners.symbolic.keep`.
 
 A construction only ever *drops* words that ask for nothing or reads them as keeping a
 part out of the job; whatever it cannot place is left to the grammar, which refuses.
@@ -25,77 +30,32 @@ from __future__ import annotations
 from imr.errors import InstructionError
 from imr.planners.symbolic.function_words import (
     ADVERBS,
-    EXCEPT_WORDS,
-    DETERMINERS,
     GOAL_PREPS,
-    LOC_PREPS,
     MODALS,
 )
+from imr.planners.symbolic.keep import SEPARATORS, KeepParser, T
 from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
+    STATE_ADJECTIVES,
     VERB_FORMS,
     VERBS,
     is_past_participle,
 )
 from imr.planners.symbolic.remark_words import harmless
-from imr.planners.symbolic.remarks import RemarkParser
 from imr.planners.symbolic.shopfloor_words import (
     HEADING_WORDS,
-    JOB_WORDS,
     KEEP_VERBS,
     LATER_WORDS,
-    LEAVE_ENDINGS,
     STATE_VERBS,
     STAY_VERBS,
 )
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
 from imr.planners.symbolic.tokens import Token
-from imr.vocabulary import OperationType
 
-T = OperationType.TRANSPORT
-SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
-_CLAIM_WORDS = frozenset({"already", "hand", "upstream", "previously", "prev", "pre", "earlier"})
-_NOT = frozenset({"not", "'t", "never", "no"})
+_CLAIM_WORDS = frozenset({"already", "by_hand", "upstream", "previously", "prev", "pre", "earlier"})
 
 
-class ShopFloorParser(RemarkParser):
-    # -- helpers -------------------------------------------------------------------------
-
-    def _segment_end(self, start: int | None = None) -> int:
-        i = self.pos if start is None else start
-        while i < len(self.tokens) and (
-            self.tokens[i].entity is not None or self.tokens[i].word not in SEPARATORS
-        ):
-            i += 1
-        return i
-
-    def _words_between(self, start: int, end: int) -> list[str]:
-        return [t.word for t in self.tokens[start:end] if t.entity is None]
-
-    def _process_word(self, k: int = 0) -> OperationType | None:
-        w = self.word(k)
-        base = VERB_FORMS.get(w)
-        if base is not None and VERBS[base] is not T:
-            return VERBS[base]
-        return PROCESS_NOUNS.get(w)
-
-    def _stays_clause(
-        self, objects: list[Phrase], preps: list[Prep], start: int, nothing: bool = False
-    ) -> Clause:
-        """A clause that keeps `objects` out of the job (`nothing`: a remark only)."""
-        first = self.tokens[start]
-        end = self.tokens[max(self.pos - 1, start)].end
-        clause = Clause([], objects, preps, first.start, end, self.sentence, remark=True)
-        clause.stays = not nothing
-        return clause
-
-    def _skip_to_separator(self) -> None:
-        """The rest of a segment that asks for nothing: "for now", "till tomorrow"."""
-        end = self._segment_end()
-        if not harmless(self.tokens[self.pos : end]):
-            raise self.fail()
-        self.pos = end
-
+class ShopFloorParser(KeepParser):
     # -- headings and remarks --------------------------------------------------------------
 
     def _heading_prefix(self) -> list[Prep] | None:
@@ -108,9 +68,13 @@ class ShopFloorParser(RemarkParser):
         )
         if end is None or end >= len(self.tokens) - 1:  # a line of its own: "WO 5520 / WZ-3"
             end = len(self.tokens) if end is None else end
-            if not self._heading_words(self.tokens[:end]):
+            if not self._heading_words(self.tokens[:end]) or any(
+                t.word == "->" or t.word in GOAL_PREPS for t in self.tokens
+            ):
                 return None
-            self.notes.append(f"heading: {self.span_text(self.tokens[0].start, self.tokens[-1].end)!r}")
+            self.notes.append(
+                f"heading: {self.span_text(self.tokens[0].start, self.tokens[-1].end)!r}"
+            )
             self.pos = len(self.tokens)
             return []
         if end == 0:
@@ -125,8 +89,8 @@ class ShopFloorParser(RemarkParser):
             raise self.fail()
         if places:
             t = places[0]
-            return [Prep("loc", "on", t.start, t.end,
-                         [Phrase(t.start, t.end, t.text, entity=t.entity)], descriptive=True)]  # fmt: skip
+            here = [Phrase(t.start, t.end, t.text, entity=t.entity)]
+            return [Prep("loc", "on", t.start, t.end, here, descriptive=True)]
         return []
 
     def _nothing_else(self) -> Clause | None:
@@ -147,7 +111,15 @@ class ShopFloorParser(RemarkParser):
         if self.word() not in ("it", "they"):
             return None
         k = 1
-        while self.word(k) in MODALS | ADVERBS | {"can", "will", "'ll", "then", "both", "all", "only"}:
+        while self.word(k) in MODALS | ADVERBS | {
+            "can",
+            "will",
+            "'ll",
+            "then",
+            "both",
+            "all",
+            "only",
+        }:
             k += 1
         if not self.is_verb(k, ("base", "third")):
             return None
@@ -229,153 +201,11 @@ class ShopFloorParser(RemarkParser):
         words = {t.word for t in seg if t.entity is None}
         lead = [t.word for t in seg[:2]]
         participle = any(is_past_participle(w) and VERBS[VERB_FORMS[w]] is not T for w in lead)
-        if not (participle and words & _CLAIM_WORDS) or not harmless(seg):
+        rest = [t for t in seg if not (t.entity is None and t.word in STATE_ADJECTIVES)]
+        if not (participle and words & _CLAIM_WORDS) or not harmless(rest):
             return False
         self.notes.append(f"remark: {self.span_text(seg[0].start, seg[-1].end)!r}")
         self.pos = end
-        return True
-
-    # -- parts kept out of the job -----------------------------------------------------------
-
-    def _kept_subject(self, topic: list[Phrase], preps: list[Prep], start: int) -> Clause | None:
-        """'B2 stays where it is', 'Hub 1's parts stay on their trays', 'K1 can wait till
-        after lunch', 'H3 and H4 are on customer hold', 'Brackets come later', 'The seals
-        will be fitted later', 'Gussets are for tomorrow', 'B3 - hold', 'CVR-7 not on this
-        WO', 'rest untouched'."""
-        save = self.pos
-        if self.word() in (":", "-"):
-            self.take()
-        while self.word() in ADVERBS or self.word() in ("still", "both", "all", "just", "only"):
-            self.take()
-        while self.word() in MODALS | {"can", "will", "may", "could", "'ll"} and self.word(1):
-            if self.word() in ("is", "are") and self.word(1) == "on":
-                break  # "H3 is on hold"
-            self.take()
-        end = self._segment_end()
-        words = self._words_between(self.pos, end)
-        if not words:
-            self.pos = save
-            return None
-        w = words[0]
-        kept = (
-            w in STAY_VERBS
-            or w in ("untouched", "hold")
-            or (w in MODALS | {"can", "will", "may"} and "wait" in words)
-            or ("hold" in words and ("on" in words or w == "hold"))
-            or bool(set(words) & LATER_WORDS)
-            or (w in _NOT | {"is", "are", "isn", "aren"} and bool(set(words) & (JOB_WORDS | LATER_WORDS | {"yet", "today", "touched", "today's"})))
-        )  # fmt: skip
-        goes = any(
-            w in GOAL_PREPS and not (w == "to" and nxt == "be") for w, nxt in zip(words, [*words[1:], ""])
-        )
-        if not kept or goes:
-            self.pos = save
-            return None
-        place: list[Prep] = []
-        while self.pos < end:
-            if self.word() in ("on", "in", "at") and self.starts_phrase(1):
-                pp = self.prep(descriptive=True)
-                if all(self.kind(t) == "machine" for t in pp.targets):
-                    place.append(pp)
-                continue
-            if self.tok() is not None and self.tok().entity is not None:  # type: ignore[union-attr]
-                self.pos = save
-                return None
-            self.take()
-        return self._stays_clause(topic, preps + place, start)
-
-    def _kept_object(self) -> Clause | None:
-        """ "Don't touch C3", "do not move the flanges", "leave the rest alone", "leave
-        V3 where it is", "hold V3 back", "skip B2", "not HNG-3 though", "no brackets"."""
-        start = self.pos
-        w = self.word()
-        if w in ("don", "do", "dont") and self.word(1) in _NOT:
-            self.take()
-            self.take()
-            if self.word() not in KEEP_VERBS:
-                self.pos = start
-                return None
-            self.take()
-            if self.word() in ("with", "on"):
-                self.take()
-        elif (w in ("all", "everything") and self.word(1) in EXCEPT_WORDS) or (
-            w in EXCEPT_WORDS and self.starts_phrase(1)
-        ):  # "..., all except A2", "except L2": out of what was just asked
-            self.pos += 1 if w in EXCEPT_WORDS else 2
-            objects = self.phrases()
-            if not all(self._names_workpieces(p) for p in objects):
-                self.pos = start
-                return None
-            if self.word() == "," and self.word(1) in ("which", "who"):
-                self._aside()  # "..., which stays on pallet A"
-            return self._stays_clause(objects, [], start)
-        elif w in ("never",) and self.word(1) in KEEP_VERBS:
-            self.take()
-            self.take()
-        elif w in ("hold", "skip", "not", "no", "leave", "keep", "but_not", "and_not") and (
-            self.starts_phrase(1)
-        ):
-            self.take()
-            if w in ("skip", "no") and self._process_word(int(self.word() == "the")):
-                self.pos += 1 + int(self.word() == "the")  # "Skip the bevel": nothing to do
-                self._skip_to_separator()
-                return self._stays_clause([], [], start, nothing=True)
-        else:
-            return None
-        if not self.starts_phrase():
-            self.pos = start
-            return None
-        try:
-            objects = self.phrases()
-        except InstructionError:
-            self.pos = start
-            return None
-        if w in ("leave", "don", "do", "dont", "never") and all(
-            self.kind(p) == "machine" for p in objects
-        ):  # "Leave the infeed conveyor alone": what is on it
-            objects = [_on(p) for p in objects]
-        if not all(p.others or self._names_workpieces(p) for p in objects):
-            self.pos = start
-            return None
-        places: list[Prep] = []
-        if w in ("leave", "keep"):
-            if self.word() in LEAVE_ENDINGS | {"back"} or self.word() == "as_is":
-                self.take()
-            elif self.word() == "where" or (self.word() == "in" and self.word(1) == "place"):
-                while self.pos < self._segment_end():
-                    self.take()
-            elif self.word() in LOC_PREPS and self.starts_phrase(1):
-                pp = self.prep(descriptive=True)
-                self._skip_to_separator()  # "... till tomorrow", "... for mornings"
-                clause = self._stays_clause(objects, [pp], start)
-                clause.leave = True  # stays if they are there already, else a move
-                return clause
-            else:
-                self.pos = start
-                return None
-        elif w == "hold" and self.word() == "back":
-            self.take()
-        while self.word() in ("on", "in", "at") and self.starts_phrase(1):
-            places.append(self.prep(descriptive=True))
-        self._skip_to_separator()
-        return self._stays_clause(objects, places, start)
-
-    def _forbidden(self, out_forbidden: list[OperationType]) -> bool:
-        """'No welding yet.', 'no polishing today': a process not to be done at all."""
-        if self.word() not in ("no", "without") or self._process_word(1) is None:
-            return False
-        if self.pos != 0:
-            return False
-        op = self._process_word(1)
-        save = self.pos
-        self.take()
-        self.take()
-        if self._segment_end() != len(self.tokens) or not harmless(self.tokens[self.pos :]):
-            self.pos = save
-            return False
-        self.pos = len(self.tokens)
-        assert op is not None
-        out_forbidden.append(op)
         return True
 
     # -- work-order steps ------------------------------------------------------------------
@@ -464,9 +294,3 @@ class ShopFloorParser(RemarkParser):
             self.take()
             return True
         return False
-
-
-def _on(machine: Phrase) -> Phrase:
-    """'everything on <machine>', for "leave the infeed conveyor alone"."""
-    where = Prep("loc", "on", machine.start, machine.end, [machine], descriptive=True)
-    return Phrase(machine.start, machine.end, machine.text, pronoun="all", modifiers=[where])

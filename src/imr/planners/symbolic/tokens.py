@@ -4,6 +4,7 @@ multi-word function phrases of the lexicon ("out of", "after that") joined likew
 
 from __future__ import annotations
 
+import itertools
 import re
 from dataclasses import dataclass
 from typing import Literal
@@ -18,6 +19,25 @@ _TOKEN = re.compile(r"\w+(?:-\w+)*|['\u2019]\w+|->|=>|[,;:.!?]|[\"'`\u201c\u201d
 _SPLIT_ID = re.compile(r"^([^\W\d_]+)(\d+)$")
 QUOTES = frozenset("\"'`\u201c\u201d\u2018\u2019()")
 SENTENCE_END = frozenset(".!?;")
+#: Words written with a period that ends no sentence: "deburred at prev. station".
+ABBREVIATIONS = frozenset(
+    [
+        "prev",
+        "approx",
+        "qty",
+        "nr",
+        "pcs",
+        "ca",
+        "incl",
+        "excl",
+        "dwg",
+        "rev",
+        "std",
+        "dept",
+        "vs",
+        "resp",
+    ]
+)
 #: Shop-floor signs, read as the words they stand for: "P7 + P8", "Shell 1 / Shell 2",
 #: "chamfer -> OUT-1", "... | P9: ...", a dash of any width.
 SIGNS = {
@@ -137,7 +157,7 @@ def _line_breaks(text: str) -> set[int]:
     lines = text.split("\n")
     breaks: set[int] = set()
     at = 0
-    for before, after in zip(lines, lines[1:], strict=False):
+    for before, after in itertools.pairwise(lines):
         at += len(before)
         if _ITEM.search(before) or _ITEM.search(after):
             breaks.add(at)
@@ -165,7 +185,10 @@ def sentences(tokens: list[Token]) -> list[list[Token]]:
     """Split at . ! ? ; and drop list markers such as '1.' or '-' at a sentence's start."""
     out: list[list[Token]] = []
     current: list[Token] = []
-    for tok in tokens:
+    for i, tok in enumerate(tokens):
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else None
+        if tok.text == "." and current and current[-1].word in ABBREVIATIONS and nxt:
+            continue  # "prev. station": an abbreviation, not the end of a sentence
         if tok.word in SENTENCE_END and tok.entity is None:
             if current and not (len(current) == 1 and current[0].word.isdigit()):
                 out.append(current)

@@ -77,7 +77,7 @@ _NOT_NOUNS = (
     | STATE_VERBS
     | frozenset(
         {"come", "comes", "only", "untouched", "both", "not", "need", "needs", "wants", "want"}
-    | {"can", "could", "may", "might", "would", "'ll", "else", "where", "till", "until"}
+        | {"can", "could", "may", "might", "would", "'ll", "else", "where", "till", "until"}
     )
 )
 
