@@ -3,6 +3,8 @@ table in `imr.planners.symbolic.shopfloor`). Each case is graded like the paraph
 the plan must reach exactly the expected goals, nothing else moved or processed. The
 sentences are written for these tests, not taken from any benchmark batch."""
 
+# ruff: noqa: E501  (the tables below read best one case per line)
+
 from __future__ import annotations
 
 import json
