@@ -122,3 +122,27 @@ def test_construction_refuses_rather_than_guess(
         "a request in a purpose": [goal("W1", "polish")],
     }[construction]
     assert end_state_problems(cell, GoalSpec.model_validate({"goals": expected}), result.plan) == []
+
+
+def test_a_misspelled_verb_gets_a_suggestion_never_a_silent_correction() -> None:
+    with pytest.raises(InstructionError) as info:
+        SymbolicPlanner().plan(scene("cell"), "plish W1 and put it on the conveyor belt")
+    assert "cannot understand 'plish'" in str(info.value)
+    assert info.value.hints[0].startswith("'plish' is not a word I know; did you mean 'polish'")
+    assert 'this wording works: "Polish W1, then move it to Conveyor belt."' in info.value.hints
+
+
+def test_a_refusal_says_what_it_understood_of_the_rest() -> None:
+    with pytest.raises(InstructionError) as info:
+        SymbolicPlanner().plan(scene("cell"), "Polish W1. Frobnicate W2.")
+    hints = info.value.hints
+    assert "understood of the rest: W1: polish" in hints
+    assert 'this wording works for that part: "Polish W1."' in hints
+
+
+def test_a_refusal_with_nothing_understood_offers_a_wording_in_the_cells_names() -> None:
+    with pytest.raises(InstructionError) as info:
+        SymbolicPlanner().plan(scene("cell"), "Frobnicate everything.")
+    assert any(
+        h.startswith('a wording I read, for example: "') and "W1" in h for h in info.value.hints
+    )

@@ -93,7 +93,13 @@ class InstanceFormatError(InputError):
 
 class InstructionError(UserError):
     """The instruction cannot be turned into a plan: words a planner could not place, or a
-    workpiece or machine the scene does not have. The message says which."""
+    workpiece or machine the scene does not have. The message says which; `words` are the
+    words not understood (for suggestions) and `hints` what would help the user reword."""
+
+    def __init__(self, message: str, words: Iterable[str] = ()) -> None:
+        super().__init__(message)
+        self.words = tuple(words)
+        self.hints: tuple[str, ...] = ()
 
 
 class UnknownNameError(UserError, KeyError):

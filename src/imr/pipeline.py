@@ -122,6 +122,7 @@ class RunResult:
             "ok": self.ok,
             "failed_stage": self.failed_stage,
             "error": None if self.error is None else str(self.error),
+            "hints": list(getattr(self.error, "hints", ())),
             "timings_s": {k: round(v, 4) for k, v in self.timings.items()},
             "llm_usage": usage,
         }

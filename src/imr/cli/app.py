@@ -67,6 +67,8 @@ def friendly(command: Callable[P, R]) -> Callable[P, R]:
             raise typer.Exit(EXIT_INPUT) from None
         except UserError as exc:
             err.print(f"error: {exc}", markup=False)
+            for hint in getattr(exc, "hints", ()):  # how to reword a refused instruction
+                err.print(f"hint: {hint}", markup=False)
             raise typer.Exit(EXIT_INPUT) from None
         except InternalError as exc:
             err.print(f"internal error (please report): {exc}", markup=False)

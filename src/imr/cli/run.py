@@ -93,6 +93,8 @@ def _fail(result: RunResult) -> None:
         lines = error.lines() if isinstance(error, InputError) else [str(error)]
         for line in lines:
             err.print(f"error: {result.failed_stage}: {line}", markup=False)
+        for hint in getattr(error, "hints", ()):  # how to reword a refused instruction
+            err.print(f"hint: {hint}", markup=False)
         code = EXIT_INPUT
         if isinstance(error, NoScheduleError):
             code = EXIT_NO_SCHEDULE

@@ -17,9 +17,9 @@ from imr.goals.compile import describe_operation, plan_from_routes, unable
 from imr.goals.intents import Intent
 from imr.goals.route import Router
 from imr.goals.understood import goals_from_plan
-from imr.plan.models import TaskPlan
 from imr.plan.validate import check_plan
 from imr.planners.base import PlanResult
+from imr.planners.symbolic.advice import advise
 from imr.planners.symbolic.lexicon import LLM_HINT
 from imr.planners.symbolic.parse import parse
 from imr.planners.symbolic.resolve import Resolver
@@ -32,17 +32,24 @@ class SymbolicPlanner:
     name = "symbolic"
 
     def plan(self, scene: Scene, instruction: str) -> PlanResult:
+        try:
+            return self._plan(scene, instruction)
+        except InstructionError as exc:
+            exc.hints = advise(scene, instruction, exc, self._plan)
+            raise
+
+    def _plan(self, scene: Scene, instruction: str) -> PlanResult:
         vocab = SceneWords(scene)
         parsed = parse(instruction, scene, vocab)
         resolver = Resolver(scene, vocab, parsed)
         intents = resolver.intents()
         _kept_out(intents, resolver.fixed, resolver.by_name, parsed.forbidden)
+        _no_idle_stops(scene, intents)
         routes = Router(scene, fixed=frozenset(resolver.fixed)).run(intents)
         if not any(routes.steps.values()):
             done = "; ".join(routes.notes) or "every goal already holds"
             raise InstructionError(f"nothing to do for {instruction.strip()!r}: {done}")
         plan = plan_from_routes(scene, routes)
-        _no_idle_stops(scene, plan, intents)
         for op, why in unable(scene, plan):
             raise InstructionError(f"no robot can do {describe_operation(op)}: {why}; {LLM_HINT}")
         problems = check_plan(scene, plan, flexible=True)
@@ -85,25 +92,24 @@ def _kept_out(
             )
 
 
-def _no_idle_stops(scene: Scene, plan: TaskPlan, intents: list[Intent]) -> None:
+def _no_idle_stops(scene: Scene, intents: list[Intent]) -> None:
     """'it can go straight to the seam welding table and then out on the conveyor': a part
-    sent to a processing machine and on again, with nothing done there. People mean the
-    process more often than not; which one is theirs to say."""
+    sent to a processing machine and on again, with nothing asked of it there. People mean
+    the process more often than not; which one is theirs to say."""
     T = OperationType.TRANSPORT
-    named = {(w, m) for i in intents if i.op is T for w in i.workpieces for m in i.machines}
-    by_id = plan.operations_by_id
-    for entry in plan.precedence:
-        ops = [by_id[o] for o in entry.operations]
-        for here, after in itertools.pairwise(ops):
-            stop = here.machine_2
-            if here.type is T and after.type is T and (entry.workpiece, stop) in named:
-                does = [o.value for o in scene.machines_by_id[stop or ""].operations if o is not T]
-                if does:
-                    raise InstructionError(
-                        f"{entry.workpiece} is sent to {stop!r}, which does {', '.join(does)}, "
-                        f"and on again with nothing done there; say '{does[0]} it on {stop}' "
-                        "or leave the stop out"
-                    )
+    for wp in scene.workpieces_by_id:
+        mine = [i for i in intents if wp in i.workpieces]
+        for here, after in itertools.pairwise(mine):
+            if here.op is not T or after.op is not T or len(here.machines) != 1:
+                continue
+            stop = here.machines[0]
+            does = [o.value for o in scene.machines_by_id[stop].operations if o is not T]
+            if does:
+                raise InstructionError(
+                    f"{wp} is sent to {stop!r}, which does {', '.join(does)}, and on again "
+                    f"with nothing done there; say '{does[0]} it on {stop}' or leave the "
+                    "stop out"
+                )
 
 
 __all__ = ["SymbolicPlanner"]

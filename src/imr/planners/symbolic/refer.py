@@ -47,11 +47,15 @@ class Referrer:
 
     def _no_workpiece(self, text: str) -> InstructionError:
         ids = [w.id for w in self.scene.workpieces]
-        return InstructionError(f"the scene has no workpiece '{text}' (it has {listing(ids)})")
+        return InstructionError(
+            f"the scene has no workpiece '{text}' (it has {listing(ids)})", [text]
+        )
 
     def _no_machine(self, text: str) -> InstructionError:
         ids = [m.id for m in self.scene.machines]
-        return InstructionError(f"the scene has no machine '{text}' (it has {listing(ids)})")
+        return InstructionError(
+            f"the scene has no machine '{text}' (it has {listing(ids)})", [text]
+        )
 
     def refer(
         self, ph: Phrase, ctx: Context, machines_first: bool = False, at: list[Prep] | None = None

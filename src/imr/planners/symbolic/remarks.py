@@ -92,8 +92,10 @@ class RemarkParser(ClauseParser):
         preps: list[Prep] | None = None,
     ) -> Clause | None:
         """'K3 is a spare, so ...', 'Bushing S2 is cracked; ...': the workpieces it names."""
-        if not all(self._names_workpieces(p) for p in topic):
-            return None  # "paint the plates red" is no remark about a workpiece "paint"
+        if not all(self._names_workpieces(p) for p in topic) or any(
+            self.vocab.unknown(p.words) for p in topic
+        ):
+            return None  # "paint the plates red", "paint W1 red": no remarks about a "paint"
         end = self.pos
         while end < len(self.tokens) and not self._separator(end):
             end += 1

@@ -109,7 +109,7 @@ def quoted(text: str, start: int, end: int) -> str:
 def not_understood(words: list[str], where: str, verb: bool = False) -> InstructionError:
     shown = ", ".join(f"'{w}'" for w in words)
     hint = f": known actions are {KNOWN_ACTIONS}; {LLM_HINT}" if verb else f"; {LLM_HINT}"
-    return InstructionError(f"cannot understand {shown} in {where}{hint}")
+    return InstructionError(f"cannot understand {shown} in {where}{hint}", words)
 
 
 class Cursor:

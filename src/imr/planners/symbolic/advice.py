@@ -1,0 +1,106 @@
+"""What a refusal adds so that the user can reword: the nearest known words for those not
+understood (a suggestion, never a silent correction), what the planner did understand of
+the other sentences, and a wording that it reads.
+
+    hint: 'plish' is not a word I know; did you mean 'polish'?
+    hint: understood of the rest: W2: polish, then Conveyor belt
+    hint: this wording works: "Polish W1, then move it to Conveyor belt."
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable
+
+from imr.errors import ImrError, InstructionError
+from imr.goals.models import GoalSpec
+from imr.goals.understood import one_line
+from imr.goals.wording import wording
+from imr.planners.base import PlanResult
+from imr.planners.symbolic.lexicon import VERBS
+from imr.planners.symbolic.scenewords import SceneWords
+from imr.planners.symbolic.tokens import sentences, tokenize
+from imr.scene.models import Scene
+
+Plan = Callable[[Scene, str], PlanResult]
+
+
+def _candidates(scene: Scene) -> dict[str, str]:
+    """Known spellings (lower case) -> how to show them."""
+    known = {v: v for v in VERBS if "_" not in v}
+    known |= {w: w for w in SceneWords(scene).vocabulary if len(w) > 2}
+    ids = [*scene.workpieces_by_id, *scene.machines_by_id]
+    known |= {i.lower(): i for i in ids}
+    return known
+
+
+def suggestions(scene: Scene, words: tuple[str, ...]) -> list[str]:
+    known = _candidates(scene)
+    out = []
+    for word in words:
+        near = difflib.get_close_matches(word.lower(), list(known), n=3, cutoff=0.75)
+        if near:
+            shown = " or ".join(f"'{known[n]}'" for n in near)
+            out.append(f"'{word}' is not a word I know; did you mean {shown}?")
+    return out
+
+
+def _understood(scene: Scene, text: str, plan: Plan) -> list[GoalSpec]:
+    """The goals of each sentence that plans on its own."""
+    out = []
+    for sentence in sentences(tokenize(text, scene)):
+        part = text[sentence[0].start : sentence[-1].end]
+        try:
+            result = plan(scene, part)
+        except ImrError:
+            continue
+        if result.goals is not None:
+            out.append(result.goals)
+    return out
+
+
+def advise(scene: Scene, text: str, error: InstructionError, plan: Plan) -> tuple[str, ...]:
+    hints = suggestions(scene, error.words)
+    for word in error.words:  # a suggested spelling that makes it all plan: say so
+        for near in difflib.get_close_matches(word.lower(), list(VERBS), n=1, cutoff=0.75):
+            fixed = text.replace(word, near)
+            try:
+                result = plan(scene, fixed)
+            except ImrError:
+                continue
+            if result.goals is not None:
+                hints.append(
+                    f'this wording works: "{wording(scene, _changed(scene, result.goals))}"'
+                )
+    parts = _understood(scene, text, plan) if len(sentences(tokenize(text, scene))) > 1 else []
+    if parts:
+        hints.append(
+            "understood of the rest: "
+            + "; ".join(one_line(scene, _changed(scene, g)) for g in parts)
+        )
+        merged = GoalSpec(goals=[g for spec in parts for g in _changed(scene, spec).goals])
+        hints.append(f'this wording works for that part: "{wording(scene, merged)}"')
+    elif not any(h.startswith("this wording") for h in hints):
+        example = _example(scene)
+        if example:
+            hints.append(f'a wording I read, for example: "{example}"')
+    return tuple(dict.fromkeys(hints))
+
+
+def _changed(scene: Scene, spec: GoalSpec) -> GoalSpec:
+    """Only the workpieces something happens to (the rest stay anyway)."""
+    kept = [g for g in spec.goals if g.processes or g.destination]
+    return GoalSpec(goals=kept) if kept else spec
+
+
+def _example(scene: Scene) -> str:
+    """A short instruction in this cell's own names."""
+    wp = scene.workpieces[0].id if scene.workpieces else None
+    hosted = next(
+        (op.value for m in scene.machines for op in m.operations if op.value != "transport"), None
+    )
+    if wp is None:
+        return ""
+    dest = next((m.id for m in scene.machines if m.id != scene.initial_location.get(wp)), None)
+    first = f"{hosted.capitalize()} {wp}" if hosted else f"Move {wp} to {dest}"
+    return f"{first}, then move it to {dest}." if hosted and dest else first + "."
