@@ -65,8 +65,6 @@ def test_workpieces_with_one_goal_share_a_sentence() -> None:
             "workpieces": [{"id": w, "type": "plate"} for w in ("W1", "W2", "W3")],
         }
     )
-    spec = GoalSpec.model_validate(
-        {"goals": [{"workpiece": w, "processes": ["polish"], "destination": "B"} for w in ("W1", "W2")]
-         + [{"workpiece": "W3", "stays": True}]}
-    )  # fmt: skip
+    polished = [{"workpiece": w, "processes": ["polish"], "destination": "B"} for w in ("W1", "W2")]
+    spec = GoalSpec.model_validate({"goals": [*polished, {"workpiece": "W3", "stays": True}]})
     assert wording(scene, spec) == "Polish W1 and W2, then move them to B. Leave W3 where it is."
