@@ -146,3 +146,16 @@ def test_a_refusal_with_nothing_understood_offers_a_wording_in_the_cells_names()
     assert any(
         h.startswith('a wording I read, for example: "') and "W1" in h for h in info.value.hints
     )
+
+
+def test_a_relative_clause_after_a_place_is_of_the_parts_not_the_machine() -> None:
+    """'everything on pallet 2 that belongs to B1': the parts that go onto B1."""
+    cell = scene("joining")
+    result = SymbolicPlanner().plan(cell, "Weld everything on the parts rack that belongs to B1.")
+    spec = GoalSpec.model_validate({"goals": [goal("R1", "weld"), goal("R2", "weld")]})
+    assert end_state_problems(cell, spec, result.plan) == []
+
+
+def test_a_part_joined_onto_itself_is_refused() -> None:
+    with pytest.raises(InstructionError, match="onto itself"):
+        SymbolicPlanner().plan(scene("joining"), "Take R1 off the rack. Weld it onto it.")

@@ -250,7 +250,12 @@ class PhraseParser(WordClasses):
         return True
 
     def _belongs(self, ph: Phrase) -> bool:
-        """'that belong(s) to base plate 1', 'meant for it': parts joined onto that base."""
+        """'that belong(s) to base plate 1', 'meant for it': parts joined onto that base.
+        Never of a machine: "everything on the rack that belongs to plate 2" is of the parts."""
+        if (ph.entity is not None and ph.entity.kind != "workpiece") or (
+            ph.entity is None and not ph.pronoun and self.kind(ph) == "machine"
+        ):
+            return False
         k = 1 if self.word() in RELATIVES else 0
         if (
             self.word(k) in ("belongs", "belong")

@@ -263,6 +263,11 @@ class Resolver(PlaceReader):
         for ex in places.excluded:
             gone = set(ref.refer(ex, self.ctx).ids)
             objects = [w for w in objects if w not in gone]
+        if set(places.partners) & set(objects):  # "... gets welded onto it": onto what?
+            raise InstructionError(
+                f"{where} joins {', '.join(sorted(set(places.partners) & set(objects)))} onto "
+                "itself; name the part it goes onto"
+            )
         if not objects:
             raise InstructionError(
                 f"'{verbs[0].text}' in {where} names no workpiece; say which (for example "
