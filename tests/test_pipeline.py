@@ -201,8 +201,8 @@ def test_a_bad_instruction_is_one_clear_line(instruction: str, says: str) -> Non
     result = invoke("run", str(example_file("polishing", "scene.json")), instruction)
     assert result.exit_code == 1
     assert "Traceback" not in result.stderr + result.stdout
-    last = result.stderr.strip().splitlines()[-1]
-    assert last.startswith("error: ") and says in last
+    lines = [line for line in result.stderr.strip().splitlines() if not line.startswith("hint: ")]
+    assert lines[-1].startswith("error: ") and says in lines[-1]  # then hints, if any
 
 
 # -- goals -------------------------------------------------------------------------------
