@@ -44,6 +44,7 @@ class SymbolicPlanner:
         resolver = Resolver(scene, vocab, parsed)
         intents = resolver.intents()
         _kept_out(intents, resolver.fixed, resolver.by_name, parsed.forbidden)
+        _not_asked(intents, resolver.without)
         _no_idle_stops(scene, intents)
         routes = Router(scene, fixed=frozenset(resolver.fixed)).run(intents)
         if not any(routes.steps.values()):
@@ -90,6 +91,18 @@ def _kept_out(
             raise InstructionError(
                 f"the instruction says no {intent.op.value}, but {intent.where} asks for it"
             )
+
+
+def _not_asked(intents: list[Intent], without: dict[str, tuple[set[OperationType], str]]) -> None:
+    """'don't polish that one' and a clause that polishes it: which holds is the user's."""
+    for intent in intents:
+        for w in intent.workpieces:
+            ops, where = without.get(w, (set(), ""))
+            if intent.op in ops:
+                raise InstructionError(
+                    f"{where} says no {intent.op.value} for {w}, but {intent.where} asks for "
+                    "it; say which holds"
+                )
 
 
 def _no_idle_stops(scene: Scene, intents: list[Intent]) -> None:

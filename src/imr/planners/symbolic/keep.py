@@ -31,6 +31,7 @@ from imr.planners.symbolic.syntax import Clause, Phrase, Prep
 from imr.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
+PROCESSES = tuple(op for op in OperationType if op is not T)
 SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
 _NOT = frozenset({"not", "'t", "never", "no"})
 #: "not on this WO", "not yet", "not to be touched": not part of this job.
@@ -124,6 +125,38 @@ class KeepParser(RemarkParser):
                 return None
             self.take()
         return self._stays_clause(topic, preps + place, start)
+
+    def _not_processed(self) -> Clause | None:
+        """'don't polish them', "don't bother chamfering it", 'do NOT polish', 'no
+        processing', 'no more work on it': these parts get no such process (moves stay
+        allowed); asking for it elsewhere is a contradiction."""
+        start = self.pos
+        ops: list[OperationType] = []
+        if self.word() in ("don", "do", "dont") and self.word(1) in _NOT:
+            self.pos += 2
+            if self.word() in ("bother", "waste"):
+                self.take()
+            op = self._process_word()
+            if op is None:
+                self.pos = start
+                return None
+            self.take()
+            ops = [op]
+        elif self.word() == "no" and self.word(1) in ("processing", "more", "work"):
+            self.take()
+            while self.word() in ("more", "work", "processing", "on"):
+                self.take()
+            ops = list(PROCESSES)
+        else:
+            return None
+        objects = self.phrases() if self.starts_phrase() else []
+        if not all(self._names_workpieces(p) for p in objects):
+            self.pos = start
+            return None
+        self._skip_to_separator()
+        clause = self._stays_clause(objects, [], start, nothing=True)
+        clause.without = ops
+        return clause
 
     def _kept_object(self) -> Clause | None:
         """ "Don't touch C3", "do not move the flanges", "leave the rest alone", "leave

@@ -119,7 +119,8 @@ class _SentenceParser(ShopFloorParser):
                 self._trailing_subordinates(out, clause)
                 continue
             shop = (
-                self._kept_object()
+                self._not_processed()
+                or self._kept_object()
                 or self._give()
                 or self._nothing_else()
                 or self._declarative()
@@ -252,7 +253,7 @@ class _SentenceParser(ShopFloorParser):
         topic = self.phrases()
         preps: list[Prep] = []
         while True:
-            while self.is_prep() and self.word() != "to":
+            while self.is_prep() and self.word() not in GOAL_PREPS:
                 preps.append(self.prep(follows=len(topic), descriptive=True))
                 if self.word() in EXCEPT_WORDS and self.starts_phrase(1):
                     self.take()  # "Everything on RK-1 except the angle bar"

@@ -173,7 +173,7 @@ class PhraseParser(WordClasses):
                 ph.numbers += [str(n) for n in range(low + 1, high + 1)]
 
     def _trailing(self, ph: Phrase) -> Phrase:
-        if self.word() == "'s":
+        if self.word() == "'s" and not ph.free:
             ph.end = self.take().start
             ph.text = self.span_text(ph.start, ph.end)
             part = Phrase(ph.start, ph.end, "", of=ph)

@@ -43,6 +43,8 @@ class Resolver(PlaceReader):
         self.fixed: dict[str, str] = {}
         self.acted: set[str] = set()  # workpieces an earlier clause asked something of
         self.by_name: set[str] = set()  # workpieces a clause that asks something names by id
+        #: processes the instruction says a workpiece must not get: "don't polish them"
+        self.without: dict[str, tuple[set[OperationType], str]] = {}
 
     def intents(self) -> list[Intent]:
         per_clause: list[list[Intent]] = []
@@ -229,6 +231,9 @@ class Resolver(PlaceReader):
                     objects = list(self.ctx.topic or self.ctx.last)
             finally:
                 self.ctx.generic = False
+            if clause.without and not clause.stays:
+                for w in objects or self.ctx.last:
+                    self.without.setdefault(w, (set(), where))[0].update(clause.without)
             if clause.stays:
                 if not objects:
                     raise InstructionError(f"{where} keeps no workpiece named before it")

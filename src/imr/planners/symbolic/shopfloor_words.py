@@ -50,6 +50,15 @@ FILLER_PHRASES: tuple[str, ...] = (
     "as is",
     "ready to go",
     "i.e.",
+    "thanks a lot",
+    "thank you very much",
+    "many thanks",
+    "hi all",
+    "hi team",
+    "hello all",
+    "when you've got a minute",
+    "when you have a sec",
+    "as-is",
 )
 #: One-word fillers.
 FILLER_WORDS = frozenset(words("pls plz thanks thx cheers today asap ok okay"))
@@ -81,6 +90,7 @@ HEADING_WORDS = frozenset(
         "shift night late lates early earlies day days morning afternoon evening crew handover "
         "hand-over handing heads up note notes nb fyi wo priority priorities from for the to "
         "over sort list order cell line station bay plan today tonight week changeover team "
-        "a an of and with on rev revision job"
+        "a an of and with on rev revision job handover hi hello all note nights lates here "
+        "kit only sorting evening earlies"
     )
 )
