@@ -56,6 +56,7 @@ class Order:
 
 class ClauseParser(PhraseParser):
     _first = False  # the last clause read said "first"
+    manner: str | None = None  # "fine" of "fine polish", for the next verb
 
     def _connectives(self) -> bool:
         before = False
@@ -143,7 +144,8 @@ class ClauseParser(PhraseParser):
                 base = "weld"
                 self.take()
             prefix, dash, _ = t.text.lower().partition("-")
-            manner = prefix if dash and prefix in VERB_PREFIXES else None
+            manner = prefix if dash and prefix in VERB_PREFIXES else self.manner
+            self.manner = None
             verbs.append(
                 Verb(base, self.vocab.process_of(base, self.named_processes), t.text, manner)
             )

@@ -42,6 +42,7 @@ from imr.planners.symbolic.function_words import (
 )
 from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
+    VERB_PREFIXES,
     is_past_participle,
 )
 from imr.planners.symbolic.scenewords import SceneWords
@@ -52,6 +53,7 @@ from imr.planners.symbolic.tokens import sentences, tokenize
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
 
+_MANNERS = VERB_PREFIXES | frozenset({"quick", "light", "final", "good", "proper"})
 _SUBJECT_MODALS = MODALS | frozenset({"can", "may", "could", "might", "would", "'ll"})
 _CAUSATIVES = frozenset({"use", "have", "let", "get", "make", "ask", "tell", "instruct"})
 
@@ -122,6 +124,7 @@ class _SentenceParser(ShopFloorParser):
                 self._not_processed()
                 or self._kept_object()
                 or self._give()
+                or self._causative()
                 or self._nothing_else()
                 or self._declarative()
                 or self._bare_move()
@@ -134,6 +137,9 @@ class _SentenceParser(ShopFloorParser):
                     self._trailing_subordinates(out, shop)
                 continue
             clause_forms = forms
+            if self.word() in _MANNERS and self.is_verb(1, clause_forms):
+                manner = self.take().word  # "fine polish", "quick grind": a manner
+                self.manner = manner if manner in VERB_PREFIXES else None
             if self.word() == "to" and (self.is_verb(1) or self.word(1) == "be"):
                 self.take()
                 if self.word() == "be":
@@ -154,6 +160,8 @@ class _SentenceParser(ShopFloorParser):
     def _skip_markers(self) -> None:
         if self.word().isdigit() and not self.starts_phrase(1) and self.is_verb(1):
             self.take()
+        if self.word() in ("only", "just") and self.starts_phrase(1):
+            self.take()  # "Only H3 goes through today": nothing else is asked anyway
         while self.word() in ADVERBS or (
             self.word() in ORDINALS and self.word() != "first" and self.word(1) == ","
         ):

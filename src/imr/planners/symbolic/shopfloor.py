@@ -100,8 +100,8 @@ class ShopFloorParser(KeepParser):
                                               and self.word(2) == "all")):  # fmt: skip
             return None
         end = self._segment_end()
-        if any(VERB_FORMS.get(t.word) for t in self.tokens[start:end] if t.entity is None):
-            return None
+        if any(t.entity is not None or t.word in GOAL_PREPS for t in self.tokens[start:end]):
+            return None  # "nothing else goes to the belt but W1": not a remark
         self.pos = end
         return self._stays_clause([], [], start, nothing=True)
 
@@ -282,6 +282,36 @@ class ShopFloorParser(KeepParser):
         verb = Verb(base, self.vocab.process_of(t.word, self.named_processes), t.text)
         clause = Clause([verb], objects, [], self.tokens[start].start, t.end, self.sentence)
         self._adjuncts(clause)
+        return clause
+
+    def _causative(self) -> Clause | None:
+        """'get Rib 1 and Rib 2 welded onto plate 1', 'have it polished', 'have them end up
+        on the packing pallet': the process (or the move) on those parts."""
+        start = self.pos
+        if self.word() not in ("get", "have", "gets", "has") or not self.starts_phrase(1):
+            return None
+        self.take()
+        try:
+            objects = self.phrases()
+        except InstructionError:
+            self.pos = start
+            return None
+        if not all(self._names_workpieces(p) for p in objects):
+            self.pos = start
+            return None
+        if self.word() == "end" and self.word(1) == "up" and self.is_prep(2):
+            t = self.take()
+            self.take()
+            clause = Clause([Verb("move", T, t.text)], objects, [], t.start, t.end, self.sentence)
+            self._adjuncts(clause)
+            return clause
+        if not (is_past_participle(self.word()) and self._process_word() is not None) and not (
+            is_past_participle(self.word()) and VERB_FORMS.get(self.word()) in ("put", "moved")
+        ):
+            self.pos = start
+            return None
+        clause = self.clause(("past",), loose=True)
+        clause.objects = objects
         return clause
 
     def _step_extras(self) -> bool:
