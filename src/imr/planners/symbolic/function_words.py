@@ -219,7 +219,7 @@ MODALS = frozenset(
 
 #: Remarks: "K3 is a spare, so ...", "Bracket B1 needs no edge preparation: ...". A
 #: process named in a remark must be denied or claimed done, else it is no remark.
-NEGATIONS = frozenset(words("no not n't without never none nothing neither nor"))
+NEGATIONS = frozenset(words("no not n't 't without never none nothing neither nor"))
 CLAIMS = frozenset(
     words("already was were been came come comes arrived arrives pre upstream got by_hand")
 )

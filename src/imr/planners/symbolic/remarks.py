@@ -70,8 +70,12 @@ class RemarkParser(ClauseParser):
                 self.word(1) in PROCESS_NOUNS
                 or is_past_participle(self.word(1))
                 or self.word(1) == "then"
+                or (self.word(1) in ("a", "an") and VERB_FORMS.get(self.word(2)) == self.word(2))
             ):
                 self.take()
+                if self.word() in ("a", "an"):  # "needs deburring and then a polish"
+                    self.take()
+                    noun = True
         if not verbs:
             self.pos = save
             return None
