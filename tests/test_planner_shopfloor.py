@@ -23,9 +23,14 @@ from imr.scene import Scene
 DATA = Path(__file__).parent / "data" / "planner"
 
 
+BENCH = Path(__file__).parents[1] / "src" / "imr" / "bench" / "data" / "scenes"
+
+
 @cache
 def scene(name: str) -> Scene:
-    return Scene.model_validate(json.loads((DATA / f"{name}.json").read_text()))
+    """A planner test scene, or "bench:S09" for one of IMR-Bench's scenes."""
+    path = BENCH / f"{name[6:]}.json" if name.startswith("bench:") else DATA / f"{name}.json"
+    return Scene.model_validate(json.loads(path.read_text()))
 
 
 def goal(wp: str, *processes: str, to: str | None = None) -> dict[str, Any]:
@@ -89,6 +94,8 @@ REFUSALS = [
     ("a remark never swallows a request", "cell", "W2 is to be scrapped.", ""),
     ("an unknown verb before a part", "cell", "Quarantine-tag W2 in the scrap bin.", "cannot understand"),
     ("a request in a purpose", "cell", "Move W1 to the polishing table for a buff.", ""),
+    ("a part put on its base, placed or fixed?", "bench:S09", "Put both cable glands on the motor housing.", "without saying whether to assemble"),
+    ("no process asked, and asked", "cell", "Don't polish W1. Polish W1 and W2.", "says no polish for W1"),
 ]  # fmt: skip
 
 

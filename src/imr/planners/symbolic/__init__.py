@@ -45,6 +45,7 @@ class SymbolicPlanner:
         intents = resolver.intents()
         _kept_out(intents, resolver.fixed, resolver.by_name, parsed.forbidden)
         _not_asked(intents, resolver.without)
+        _no_bare_joins(scene, intents)
         _no_idle_stops(scene, intents)
         routes = Router(scene, fixed=frozenset(resolver.fixed)).run(intents)
         if not any(routes.steps.values()):
@@ -102,6 +103,30 @@ def _not_asked(intents: list[Intent], without: dict[str, tuple[set[OperationType
                 raise InstructionError(
                     f"{where} says no {intent.op.value} for {w}, but {intent.where} asks for "
                     "it; say which holds"
+                )
+
+
+def _no_bare_joins(scene: Scene, intents: list[Intent]) -> None:
+    """'Both cable glands go on the motor housing': put onto their base where it can be
+    assembled or welded, and no join asked. Placed, or fixed? The user's to say."""
+    T = OperationType.TRANSPORT
+    joins = {OperationType.WELD, OperationType.ASSEMBLE}
+    joined = {w for i in intents if i.op in joins for w in i.workpieces}
+    for intent in intents:
+        if intent.op is not T or not intent.partners:
+            continue
+        for wp in intent.workpieces:
+            base = scene.workpieces_by_id[wp].assemble_onto
+            where = scene.initial_location.get(base or "")
+            does = (
+                [o.value for o in scene.machines_by_id[where].operations if o in joins]
+                if where
+                else []
+            )
+            if base in intent.partners and does and wp not in joined:
+                raise InstructionError(
+                    f"{intent.where} puts {wp} on {base} without saying whether to "
+                    f"{' or '.join(does)} it; say '{does[0]} {wp} onto {base}', or where it goes"
                 )
 
 
