@@ -16,6 +16,8 @@ tests/test_planner_shopfloor.py:
 | forbidden process  | "No welding yet."                             | no weld anywhere (keep)   |
 | bare destination   | "... -> CNV-2", "polish, then outfeed conveyor"| a move there             |
 | light verb         | "give it a buff", "V3 gets a polish"          | the process               |
+| causative          | "get R1 welded on", "have them end up on P2"  | the process, the move     |
+| no such process    | "don't polish them", "no processing"          | none for them (keep)      |
 | subject pronoun    | "..., after that they go on the pallet"       | a move of them            |
 | work-order step    | "polish only", "no deburr"                    | the step; nothing         |
 
