@@ -1,0 +1,62 @@
+"""How long light commands take to start, against Python's own start, in one run.
+
+    python benchmarks/startup_bench.py [--runs 5] [--out benchmarks/results/startup.json]
+
+Each command runs `--runs` times in a fresh interpreter (alternating, so that machine
+noise falls on all alike); the median wall time and its ratio to `python -c pass` are
+printed as a Markdown table. Speed goals belong here, not in timed tests: the suite's
+tests/test_startup.py checks what light commands import instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = ROOT / "src" / "imr" / "examples" / "polishing" / "scene.json"
+_SCRIPT = Path(sys.executable).parent / "imr"  # the console script, as users start it
+IMR = [str(_SCRIPT)] if _SCRIPT.exists() else [sys.executable, "-m", "imr.cli"]
+COMMANDS: dict[str, list[str]] = {
+    "python -c pass": [sys.executable, "-c", "pass"],
+    "imr --help": [*IMR, "--help"],
+    "imr validate scene.json": [*IMR, "validate", str(SCENE)],
+    "imr schema scene": [*IMR, "schema", "scene"],
+    "imr examples": [*IMR, "examples"],
+}
+
+
+def _time(argv: list[str]) -> float:
+    start = time.perf_counter()
+    subprocess.run(argv, check=True, capture_output=True)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args()
+    times: dict[str, list[float]] = {name: [] for name in COMMANDS}
+    for _ in range(args.runs):
+        for name, argv in COMMANDS.items():
+            times[name].append(_time(argv))
+    base = statistics.median(times["python -c pass"])
+    print("| command | median wall (s) | ratio to python -c pass |")
+    print("|---|---|---|")
+    rows = {}
+    for name, values in times.items():
+        med = statistics.median(values)
+        rows[name] = {"median_s": round(med, 3), "ratio": round(med / base, 1)}
+        print(f"| `{name}` | {med:.3f} | {med / base:.1f} |")
+    if args.out:
+        args.out.write_text(json.dumps({"runs": args.runs, "commands": rows}, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

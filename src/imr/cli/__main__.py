@@ -1,0 +1,5 @@
+"""`python -m imr.cli`: the same as the `imr` command."""
+
+from imr.cli import main
+
+main()
