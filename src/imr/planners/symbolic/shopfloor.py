@@ -187,14 +187,6 @@ class ShopFloorParser(KeepParser):
         self.notes.append(f"remark: {self.span_text(first.start, seg[-1].end)!r}")
         return clause
 
-    def _starts_at(self, i: int) -> bool:
-        save = self.pos
-        self.pos = i
-        try:
-            return self.starts_phrase()
-        finally:
-            self.pos = save
-
     def _claim(self) -> bool:
         """'chamfered by hand already', 'already chamfered and fine', 'pre-beveled
         upstream': a process said to be done, in a work-order step."""
