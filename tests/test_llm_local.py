@@ -29,7 +29,7 @@ from typer.testing import CliRunner
 
 from imr import pipeline
 from imr.cli import app
-from imr.cli.app import command_resource, friendly
+from imr.cli.core import command_resource, friendly
 from imr.errors import InternalError, ModelError
 from imr.examples import example_file
 from imr.execution import execute as real_execute

@@ -23,7 +23,7 @@ from imr.bench.report import (
     usage_table,
 )
 from imr.bench.runner import TaskRecord, run_bench
-from imr.cli.app import app, err, friendly, out
+from imr.cli.core import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.errors import UserError
 from imr.llm import OpenAIBackend

@@ -9,7 +9,7 @@ from rich.table import Table
 
 from imr.bench.paraphrase import Outcome, batch_names, load_batch, run_paraphrase, summarize
 from imr.bench.paraphrase.runner import ParaphraseRecord, by_style
-from imr.cli.app import err, out
+from imr.cli.core import err, out
 from imr.errors import UserError
 from imr.llm import LLM
 from imr.planners import PLANNERS

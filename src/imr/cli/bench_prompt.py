@@ -10,8 +10,8 @@ import typer
 from imr.bench import load_dataset
 from imr.bench.methods import METHODS, get_method
 from imr.bench.methods.prompting import method_prompts
-from imr.cli.app import friendly, out
 from imr.cli.bench import bench_app
+from imr.cli.core import friendly, out
 
 
 @bench_app.command("prompt")

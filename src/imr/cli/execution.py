@@ -11,7 +11,7 @@ import typer
 from rich.table import Table
 
 from imr import examples
-from imr.cli.app import EXIT_INPUT, app, err, friendly, out
+from imr.cli.core import EXIT_INPUT, app, err, friendly, out
 from imr.cli.scheduling import (
     ExampleOpt,
     PlanArg,

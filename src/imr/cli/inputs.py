@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from imr import examples
-from imr.cli.app import app, friendly, out
+from imr.cli.core import app, friendly, out
 from imr.errors import UserError
 from imr.goals import compile_goals, goals_schema, load_goals
 from imr.plan import TaskPlan, load_plan

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from imr.cli.app import app, friendly, out
+from imr.cli.core import app, friendly, out
 from imr.llm.local import DEFAULT_PORT, LocalModelError, start_local_server
 
 llm_app = typer.Typer(help="Local models: an OpenAI-compatible server on this machine.")

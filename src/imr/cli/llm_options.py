@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from imr.cli.app import command_resource
+from imr.cli.core import command_resource
 from imr.llm import LLMConfig, OpenAIBackend
 from imr.llm.local import LOCAL_MODEL, resolve_local
 

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from imr.cli.app import EXIT_INPUT, app, err, friendly, out
+from imr.cli.core import EXIT_INPUT, app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, backend
 from imr.cli.scheduling import (
     ExampleOpt,

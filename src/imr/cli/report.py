@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from imr.cli.app import app, friendly, out
+from imr.cli.core import app, friendly, out
 from imr.errors import UserError
 
 

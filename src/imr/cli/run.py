@@ -10,7 +10,7 @@ from rich.progress import Progress, SpinnerColumn, TaskID, TextColumn, TimeElaps
 from rich.table import Table
 
 from imr import examples
-from imr.cli.app import EXIT_INPUT, EXIT_INTERNAL, EXIT_NO_SCHEDULE, app, err, friendly, out
+from imr.cli.core import EXIT_INPUT, EXIT_INTERNAL, EXIT_NO_SCHEDULE, app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.cli.scheduling import ExampleOpt, SolverName, SolverOpt
 from imr.errors import InputError, InternalError, UserError

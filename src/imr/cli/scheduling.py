@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from imr import examples
-from imr.cli.app import EXIT_NO_SCHEDULE, app, err, friendly, out
+from imr.cli.core import EXIT_NO_SCHEDULE, app, err, friendly, out
 from imr.errors import UserError
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot, schedule_rows

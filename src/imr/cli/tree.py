@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from imr.cli.app import app, err, friendly, out
+from imr.cli.core import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, backend
 from imr.errors import UserError
 from imr.process_tree import default_tree_path, load_tree

@@ -1,0 +1,59 @@
+"""Light commands import what they use: `imr validate`, `imr schema` and `imr examples`
+never load the solver, the LLM client, the plotting library or the bench (import-time
+checks in a fresh interpreter, not timings; the timings are benchmarks/startup_bench.py)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCENE = Path(__file__).parents[1] / "src" / "imr" / "examples" / "polishing" / "scene.json"
+HEAVY = ("ortools", "openai", "matplotlib", "imr.bench", "imr.pipeline", "imr.solvers", "imr.llm")
+
+PROBE = """
+import json, sys
+sys.argv = ["imr", *json.loads(sys.argv[1])]
+from imr.cli import main
+try:
+    main()
+except SystemExit:
+    pass
+print(json.dumps(sorted({m.split(".")[0] if not m.startswith("imr") else ".".join(m.split(".")[:2])
+                         for m in sys.modules})))
+"""
+
+
+def _modules(*args: str) -> set[str]:
+    out = subprocess.run(
+        [sys.executable, "-c", PROBE, json.dumps(list(args))],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    return set(json.loads(out.stdout.strip().splitlines()[-1]))
+
+
+@pytest.mark.parametrize(
+    "args",
+    [("validate", str(SCENE)), ("schema", "scene"), ("examples",), ("validate", "--help")],
+    ids=lambda a: " ".join(a)[:30],
+)
+def test_a_light_command_imports_no_heavy_module(args: tuple[str, ...]) -> None:
+    loaded = _modules(*args)
+    assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
+
+
+def test_the_probe_sees_heavy_modules_where_they_are_used() -> None:
+    """The check above could pass by looking wrongly: a command that schedules loads them."""
+    loaded = _modules("schedule", "--example", "polishing")
+    assert {"ortools", "imr.solvers"} <= loaded
+
+
+def test_every_command_is_registered_for_the_library_and_the_tests() -> None:
+    from imr.cli import COMMAND_MODULES, app
+
+    names = {c.name or c.callback.__name__ for c in app.registered_commands if c.callback}
+    assert {"validate", "schema", "run", "schedule"} <= names
+    assert len(COMMAND_MODULES) == len(set(COMMAND_MODULES))
