@@ -27,16 +27,8 @@ def goals_from_plan(
 ) -> GoalSpec:
     """The goals `plan` reaches; `pinned` holds the (process, machine) pairs to name."""
     return GoalSpec(
-        goals=[_goal(scene, w.id, _operations_of(plan, w.id), pinned) for w in scene.workpieces]
+        goals=[_goal(scene, w.id, plan.operations_of(w.id), pinned) for w in scene.workpieces]
     )
-
-
-def _operations_of(plan: TaskPlan, wp: str) -> list[Operation]:
-    ops = plan.operations_by_id
-    for entry in plan.precedence:
-        if entry.workpiece == wp:
-            return [ops[o] for o in entry.operations if o in ops]
-    return [op for op in plan.operations if op.workpiece == wp]
 
 
 def _goal(

@@ -67,6 +67,14 @@ class TaskPlan(Strict):
     def operations_by_id(self) -> dict[str, Operation]:
         return {op.id: op for op in self.operations}
 
+    def operations_of(self, workpiece: str) -> list[Operation]:
+        """The operations of `workpiece` in its precedence (in plan order if it has none)."""
+        by_id = self.operations_by_id
+        for entry in self.precedence:
+            if entry.workpiece == workpiece:
+                return [by_id[o] for o in entry.operations if o in by_id]
+        return [op for op in self.operations if op.workpiece == workpiece]
+
     @cached_property
     def robot_of(self) -> dict[str, str]:
         """Operation id -> allocated robot id."""

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 from imr.goals.models import GoalSpec, WorkpieceGoal
-from imr.plan.models import Operation, TaskPlan
+from imr.plan.models import TaskPlan
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
@@ -39,19 +39,11 @@ class Walk:
     end: str
 
 
-def _ops_of(plan: TaskPlan, wp: str) -> list[Operation]:
-    by_id = plan.operations_by_id
-    for entry in plan.precedence:
-        if entry.workpiece == wp:
-            return [by_id[o] for o in entry.operations if o in by_id]
-    return [op for op in plan.operations if op.workpiece == wp]
-
-
 def walk(scene: Scene, plan: TaskPlan, wp: str) -> Walk:
     end = scene.initial_location.get(wp, "?")
     processes: list[tuple[OperationType, str]] = []
     moves = 0
-    for op in _ops_of(plan, wp):
+    for op in plan.operations_of(wp):
         if op.type is T:
             moves += 1
             end = op.machine_2 or end

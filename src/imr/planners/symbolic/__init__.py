@@ -107,7 +107,7 @@ def _not_asked(intents: list[Intent], without: dict[str, tuple[set[OperationType
 
 
 def _no_bare_joins(scene: Scene, intents: list[Intent]) -> None:
-    """'Both cable glands go on the motor housing': put onto their base where it can be
+    """'The two caps go on the frame': parts put onto their base where it can be
     assembled or welded, and no join asked. Placed, or fixed? The user's to say."""
     T = OperationType.TRANSPORT
     joins = {OperationType.WELD, OperationType.ASSEMBLE}

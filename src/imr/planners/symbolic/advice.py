@@ -46,9 +46,12 @@ def suggestions(scene: Scene, words: tuple[str, ...]) -> list[str]:
 
 
 def _understood(scene: Scene, text: str, plan: Plan) -> list[GoalSpec]:
-    """The goals of each sentence that plans on its own."""
+    """The goals of each sentence that plans on its own (none for a single sentence)."""
+    parts = sentences(tokenize(text, scene))
+    if len(parts) < 2:
+        return []
     out = []
-    for sentence in sentences(tokenize(text, scene)):
+    for sentence in parts:
         part = text[sentence[0].start : sentence[-1].end]
         try:
             result = plan(scene, part)
@@ -72,7 +75,7 @@ def advise(scene: Scene, text: str, error: InstructionError, plan: Plan) -> tupl
                 hints.append(
                     f'this wording works: "{wording(scene, _changed(scene, result.goals))}"'
                 )
-    parts = _understood(scene, text, plan) if len(sentences(tokenize(text, scene))) > 1 else []
+    parts = _understood(scene, text, plan)
     if parts:
         hints.append(
             "understood of the rest: "

@@ -83,7 +83,7 @@ class ClauseParser(PhraseParser):
     def repeat(self) -> Clause | None:
         """'do the same for V2', 'repeat this for W3', 'likewise for the brackets'."""
         w = self.word()
-        again = int(w in ("same", "the_same") and self.word(1) == "again")  # "same again for"
+        again = int(w in ("same", "the_same") and self.word(1) == "again")  # "same again for W2"
         if w not in REPEATS or (
             w in ("repeat", "same", "likewise", "the_same")
             and not (self.word(1 + again) in ("for", "with") or w == "repeat")
@@ -200,7 +200,7 @@ class ClauseParser(PhraseParser):
             elif self.is_prep():
                 clause.preps.append(self.prep(follows=len(clause.objects)))
             elif clause.objects and clause.preps and self._state_relative(clause.objects[-1]):
-                pass  # "the shafts on CNV-1 that aren't polished yet": of the shafts
+                pass  # "the parts on pallet 2 that aren't polished yet": of the parts
             elif (
                 w in PARTICLES  # "pick the plates up", "weld them together"
                 or w in ADVERBS
@@ -233,7 +233,7 @@ class ClauseParser(PhraseParser):
 
     def _trailing_subordinates(self, out: Order, main: Clause) -> None:
         if self.word() in ("after", "afterwards") and self.word(1) in ("", ",", ";"):
-            self.take()  # "Park it on the packing pallet after": then, as written
+            self.take()  # "Move it to the belt after": then, as written
         while self.word() in SUBORDINATORS:
             relation = SUBORDINATORS[self.take().word]
             sub = self._subordinate(main)

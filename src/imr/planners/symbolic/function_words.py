@@ -16,7 +16,7 @@ def _split(phrase: str) -> tuple[str, ...]:
 
 
 _FILLER_KEYS = tuple(_split(p) for p in FILLER_PHRASES)
-#: Politeness and time words that change nothing: "when you get a chance", "pls", "today".
+#: Politeness and time words that change nothing: "if you can", "pls", "today".
 FILLERS = frozenset("_".join(k) for k in _FILLER_KEYS) | FILLER_WORDS
 
 DETERMINERS = frozenset(words("the a an this that these those"))

@@ -1,5 +1,5 @@
 """Parts an instruction keeps out of the job: "leave C3 alone", "B2 stays on Pallet A",
-"K1 can wait", "the seals will be fitted later", "not HNG-3", "No welding yet." (see the
+"W4 can wait", "the caps will be fitted later", "not W5", "No welding today." (see the
 table in `imr.planners.symbolic.shopfloor`). A kept part is never touched: the router
 holds it where it is, and a clause that asks for it by its id is a contradiction."""
 
@@ -14,12 +14,10 @@ from imr.planners.symbolic.function_words import (
     MODALS,
 )
 from imr.planners.symbolic.lexicon import (
-    PROCESS_NOUNS,
-    VERB_FORMS,
-    VERBS,
+    process_word,
 )
 from imr.planners.symbolic.remark_words import harmless
-from imr.planners.symbolic.remarks import RemarkParser
+from imr.planners.symbolic.remarks import SEPARATORS, RemarkParser
 from imr.planners.symbolic.shopfloor_words import (
     JOB_WORDS,
     KEEP_VERBS,
@@ -32,9 +30,8 @@ from imr.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 PROCESSES = tuple(op for op in OperationType if op is not T)
-SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
 _NOT = frozenset({"not", "'t", "never", "no"})
-#: "not on this WO", "not yet", "not to be touched": not part of this job.
+#: "not on this order", "not yet", "not to be moved": not part of this job.
 _NOT_NOW = JOB_WORDS | LATER_WORDS | frozenset({"yet", "today", "touched", "today's"})
 
 
@@ -53,11 +50,7 @@ class KeepParser(RemarkParser):
         return [t.word for t in self.tokens[start:end] if t.entity is None]
 
     def _process_word(self, k: int = 0) -> OperationType | None:
-        w = self.word(k)
-        base = VERB_FORMS.get(w)
-        if base is not None and VERBS[base] is not T:
-            return VERBS[base]
-        return PROCESS_NOUNS.get(w)
+        return process_word(self.word(k))
 
     def _stays_clause(
         self, objects: list[Phrase], preps: list[Prep], start: int, nothing: bool = False
@@ -70,7 +63,7 @@ class KeepParser(RemarkParser):
         return clause
 
     def _skip_to_separator(self) -> None:
-        """The rest of a segment that asks for nothing: "for now", "till tomorrow"."""
+        """The rest of a segment that asks for nothing: "for now", "until Monday"."""
         end = self._segment_end()
         if not harmless(self.tokens[self.pos : end]):
             raise self.fail()
@@ -79,10 +72,10 @@ class KeepParser(RemarkParser):
     # -- parts kept out of the job -----------------------------------------------------------
 
     def _kept_subject(self, topic: list[Phrase], preps: list[Prep], start: int) -> Clause | None:
-        """'B2 stays where it is', 'Hub 1's parts stay on their trays', 'K1 can wait till
-        after lunch', 'H3 and H4 are on customer hold', 'Brackets come later', 'The seals
+        """'W2 stays put', 'the base's parts stay on the rack', 'W4 can wait until
+        Monday', 'W3 and W4 are on hold', 'the plates come later', 'The caps
         will be fitted later', 'Gussets are for tomorrow', 'B3 - hold', 'CVR-7 not on this
-        WO', 'rest untouched'."""
+        order', 'others untouched'."""
         save = self.pos
         if self.word() in (":", "-"):
             self.take()
@@ -128,7 +121,7 @@ class KeepParser(RemarkParser):
 
     def _not_processed(self) -> Clause | None:
         """'don't polish them', "don't bother chamfering it", 'do NOT polish', 'no
-        processing', 'no more work on it': these parts get no such process (moves stay
+        processing', 'no more work on that one': these parts get no such process (moves stay
         allowed); asking for it elsewhere is a contradiction."""
         start = self.pos
         ops: list[OperationType] = []
@@ -159,8 +152,8 @@ class KeepParser(RemarkParser):
         return clause
 
     def _kept_object(self) -> Clause | None:
-        """ "Don't touch C3", "do not move the flanges", "leave the rest alone", "leave
-        V3 where it is", "hold V3 back", "skip B2", "not HNG-3 though", "no brackets"."""
+        """ "Don't touch W3", "do not move the plates", "leave the others alone", "leave
+        W2 where it is", "hold W2 back", "skip W4", "not W5, though", "no plates"."""
         start = self.pos
         w = self.word()
         if w in ("don", "do", "dont") and self.word(1) in _NOT:
@@ -181,7 +174,7 @@ class KeepParser(RemarkParser):
                 self.pos = start
                 return None
             if self.word() == "," and self.word(1) in ("which", "who"):
-                self._aside()  # "..., which stays on pallet A"
+                self._aside()  # "..., which stays where it is"
             return self._stays_clause(objects, [], start)
         elif w in ("never",) and self.word(1) in KEEP_VERBS:
             self.take()
@@ -191,7 +184,7 @@ class KeepParser(RemarkParser):
         ):
             self.take()
             if w in ("skip", "no") and self._process_word(int(self.word() == "the")):
-                self.pos += 1 + int(self.word() == "the")  # "Skip the bevel": nothing to do
+                self.pos += 1 + int(self.word() == "the")  # "skip the polish": nothing to do
                 self._skip_to_separator()
                 return self._stays_clause([], [], start, nothing=True)
         else:
@@ -206,7 +199,7 @@ class KeepParser(RemarkParser):
             return None
         if w in ("leave", "don", "do", "dont", "never") and all(
             self.kind(p) == "machine" for p in objects
-        ):  # "Leave the infeed conveyor alone": what is on it
+        ):  # "Leave pallet 2 alone": what is on it
             objects = [_on(p) for p in objects]
         if not all(p.others or self._names_workpieces(p) for p in objects):
             self.pos = start
@@ -220,7 +213,7 @@ class KeepParser(RemarkParser):
                     self.take()
             elif self.word() in LOC_PREPS and self.starts_phrase(1):
                 pp = self.prep(descriptive=True)
-                self._skip_to_separator()  # "... till tomorrow", "... for mornings"
+                self._skip_to_separator()  # "... till Monday", "... for the next shift"
                 clause = self._stays_clause(objects, [pp], start)
                 clause.leave = True  # stays if they are there already, else a move
                 return clause

@@ -206,7 +206,7 @@ VERB_PREFIXES = frozenset(words("rough fine finish pre re hand machine precision
 #: Verbs that say where the workpiece goes: "scrap it" -> the scene's scrap bin.
 TO_BIN = frozenset(words("scrap discard reject"))
 #: Verbs that name their destination by a machine of the scene: "pack it" -> the one
-#: machine whose name says packing, "bin it" and "quarantine it" -> the one bin so named.
+#: machine whose name says packing, "bin it" and "quarantine them" -> the one bin so named.
 NAMED_DESTINATION = frozenset(words("pack bin quarantine"))
 #: Canonical verbs: their operation never depends on the scene.
 CANONICAL = frozenset(words("polish weld bevel assemble"))
@@ -264,6 +264,20 @@ def verb_form(word: str) -> str | None:
     if word.endswith("s") and not word.endswith("ed"):
         return "third"
     return "past"
+
+
+def process_word(word: str) -> OperationType | None:
+    """The process a form of a process verb or a process noun names ('polished',
+    'polishing', 'chamfer'), else None."""
+    base = VERB_FORMS.get(word)
+    if base is not None and VERBS[base] is not T:
+        return VERBS[base]
+    return PROCESS_NOUNS.get(word)
+
+
+def is_base_process(word: str) -> bool:
+    """'chamfer', 'buff': the base form of a process verb, as a noun in "a buff"."""
+    return VERB_FORMS.get(word) == word and VERBS[word] is not T
 
 
 def is_past_participle(word: str) -> bool:

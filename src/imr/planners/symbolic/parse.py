@@ -63,7 +63,7 @@ class _SentenceParser(ShopFloorParser):
     robots: list[Phrase]
 
     def parse(self, out: Order, forbidden: list[OperationType]) -> None:
-        polite_ing = self.word() == "would_you_mind"  # "would you mind running H3 ..."
+        polite_ing = self.word() == "would_you_mind"  # "would you mind moving W1 ..."
         self._skip_markers()
         if self._forbidden(forbidden):
             return
@@ -161,7 +161,7 @@ class _SentenceParser(ShopFloorParser):
         if self.word().isdigit() and not self.starts_phrase(1) and self.is_verb(1):
             self.take()
         if self.word() in ("only", "just") and self.starts_phrase(1):
-            self.take()  # "Only H3 goes through today": nothing else is asked anyway
+            self.take()  # "Only W2 is needed": nothing else is asked anyway
         while self.word() in ADVERBS or (
             self.word() in ORDINALS and self.word() != "first" and self.word(1) == ","
         ):
@@ -191,7 +191,7 @@ class _SentenceParser(ShopFloorParser):
                 return None, [], "robot"
             self.pos = save
         if self.word() in ("could", "can", "would", "will") and self.starts_phrase(1):
-            self.take()  # "could V3 get a polish?": a request
+            self.take()  # "could W1 have a polish?": a request
         if self.is_verb() or self.word() in SUBORDINATORS or not self.starts_phrase():
             return None, [], ""
         save = self.pos
@@ -206,7 +206,7 @@ class _SentenceParser(ShopFloorParser):
             if self.word() == ":" and self.word(1) in ("same", "the_same", "likewise", "ditto"):
                 self.take()
             if self.word() in ("same", "the_same", "likewise", "ditto", "too"):
-                self.take()  # "K2 likewise, onto H2", "Cover 2: same, Housing 2"
+                self.take()  # "C2 likewise, onto H2", "C2: same, H2"
                 self.pending = self.repeated(topic, self.tokens[save])
                 return None, [], "remark"
             kept = self._kept_subject(topic, preps, save)  # "B2 stays on Pallet A"
@@ -219,18 +219,18 @@ class _SentenceParser(ShopFloorParser):
             while self.word() in ADVERBS and self.word(1) in (":", "-", "->"):
                 self.take()  # "Just A2 today - ..."
             if plain and self.word() in GOAL_PREPS and self.starts_phrase(1):
-                return topic, preps, ""  # "BRK-13 to the scrap cart": a move, read next
+                return topic, preps, ""  # "W4 into the bin": a move, read next
             if plain and self.word() in (":", "-", "->") and self.pos + 1 < len(self.tokens):
                 if self.word() != "->":  # "HSG-114 -> DB-2": the arrow is a move
                     self.take()
-                return topic, preps, ""  # "K1: polish, then ...", "B2 - chamfer it"
+                return topic, preps, ""  # "W1: polish, then ...", "W2 - bevel it"
         modal = False
         while self.word() in _SUBJECT_MODALS or self.word() in ADVERBS or self.word() in THEN_WORDS:
             modal = modal or self.word() in MODALS
             self.take()
         if modal and is_past_participle(self.word()):
             if parts and set(self._words_between(self.pos, len(self.tokens))) & LATER_WORDS:
-                self.pos = len(self.tokens)  # "The seals will be fitted later": not now
+                self.pos = len(self.tokens)  # "The caps will be fitted later": not now
                 self.pending = self._stays_clause(topic, preps, save)
                 return None, [], "remark"
             return topic, preps, "passive"
@@ -264,7 +264,7 @@ class _SentenceParser(ShopFloorParser):
             while self.is_prep() and self.word() not in GOAL_PREPS:
                 preps.append(self.prep(follows=len(topic), descriptive=True))
                 if self.word() in EXCEPT_WORDS and self.starts_phrase(1):
-                    self.take()  # "Everything on RK-1 except the angle bar"
+                    self.take()  # "Everything on pallet 1 except W3"
                     topic[-1].excluded += self.phrases()
                 self._belongs(topic[-1])
             if not (preps and self.word() in (",", "and") and self.is_entity(1)):

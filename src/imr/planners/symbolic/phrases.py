@@ -33,6 +33,7 @@ from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
     VERB_FORMS,
     VERBS,
+    is_base_process,
     is_past_participle,
     singular,
 )
@@ -90,7 +91,7 @@ class PhraseParser(WordClasses):
             ph.pronoun = "each" if w == "each_one" else w
             if w in ("everything", "anything", "whatever"):
                 ph.pronoun, ph.free = "all", True
-                if self.is_content(1):  # "whatever flange is on the right rack"
+                if self.is_content(1):  # "whatever plate is on pallet 2"
                     self.take()
                     ph.quantifier, ph.pronoun = "all", None
                     self._body(ph)
@@ -194,7 +195,7 @@ class PhraseParser(WordClasses):
                 while self.word() in DESCRIPTIVE or self.word() in ADVERBS:
                     self.take()
                 if not self.is_prep():
-                    self.pos = save  # "V1 and V2 still need ...": no place follows
+                    self.pos = save  # "W1 and W2 still need ...": no place follows
                     return ph
                 ph.modifiers.append(self.prep(descriptive=True))
             elif w in RELATIVES and self.word(1) in COPULAS:
@@ -214,7 +215,7 @@ class PhraseParser(WordClasses):
                 and w in COPULAS | {"'s"}
                 and (self.word(1) in DESCRIPTIVE or self.is_prep(1))
             ):
-                self.take()  # "whatever's sitting on the pallet", "whatever flange is on ..."
+                self.take()  # "whatever's sitting on the pallet", "whatever plate is on ..."
             elif ph.free and w in ("on", "in", "at", "from") and self.starts_phrase(1):
                 ph.modifiers.append(self.prep(descriptive=True))  # "whatever plates on P1"
             elif w in EXCEPT_WORDS and self.starts_phrase(1) and self.word(1) != "first":
@@ -225,7 +226,7 @@ class PhraseParser(WordClasses):
 
     def _state_relative(self, ph: Phrase) -> bool:
         """'that aren't polished yet', 'which have already been beveled', 'haven't been
-        chamfered yet' (after "whatever plates"): a state that narrows the phrase, as
+        chamfered yet' (after "whatever parts"): a state that narrows the phrase, as
         "unpolished" or "beveled" would."""
         k = 1 if self.word() in RELATIVES else 0
         if not k and not ph.free:
@@ -250,7 +251,7 @@ class PhraseParser(WordClasses):
         return True
 
     def _belongs(self, ph: Phrase) -> bool:
-        """'that belong(s) to base plate 1', 'meant for it': parts joined onto that base.
+        """'that belong(s) to base plate 1', 'meant for B1': parts joined onto that base.
         Never of a machine: "everything on the rack that belongs to plate 2" is of the parts."""
         if (ph.entity is not None and ph.entity.kind != "workpiece") or (
             ph.entity is None and not ph.pronoun and self.kind(ph) == "machine"
@@ -304,11 +305,11 @@ class PhraseParser(WordClasses):
                     self.tok().entity.kind == out[-1].entity.kind == "workpiece"  # type: ignore[union-attr]
                 )
             ):
-                out.append(self.phrase())  # "Flat bars F1 F2: ...": a list without commas
+                out.append(self.phrase())  # "Plates W1 W2: ...": a list without commas
                 continue
             if seps and self.starts_phrase() and not self.is_verb() and not self.unknown_word():
                 nxt = self.phrase()
-                if commas_only and self.word() in _FINITE:  # "C3, that one was done": a subject
+                if commas_only and self.word() in _FINITE:  # "W3, that one was done": a subject
                     self.pos = save
                     return out
                 gapping = alike and self.is_prep() and self.word() not in ("of", "for", "by")
@@ -324,10 +325,12 @@ class PhraseParser(WordClasses):
         role = cast(Role, PREP_ROLES[t.word])
         pp = Prep(role, t.word, t.start, t.end, follows=follows, descriptive=descriptive)
         k = 1 if self.word() in ("a", "an", "another") else 0
-        if role in ("by", "for") and (self.word(k) in PROCESS_NOUNS or _base_process(self.word(k))):
+        if role in ("by", "for") and (
+            self.word(k) in PROCESS_NOUNS or is_base_process(self.word(k))
+        ):
             pp.process = self.vocab.process_of(
                 self.word(k), self.named_processes
-            )  # "for polishing", "for a chamfer"
+            )  # "for polishing", "for a bevel"
             self.pos += k
             pp.end = self.take().end
             return pp
@@ -341,7 +344,7 @@ class PhraseParser(WordClasses):
                 raise
             self.pos = save  # "for the next cycle": a purpose, not followed
             while not self.at_end() and self.word() not in (",", "and", "then", ":"):
-                if self.word() in PROCESS_NOUNS or _base_process(self.word()):
+                if self.word() in PROCESS_NOUNS or is_base_process(self.word()):
                     raise self.fail() from None  # a purpose asking for a process: not dropped
                 self.take()
         pp.end = self.tokens[self.pos - 1].end
@@ -377,9 +380,3 @@ _AUX = frozenset(
 )
 T = OperationType.TRANSPORT
 _FINITE = frozenset(["is", "are", "was", "were", "'s", "'re", "has", "have", "had", "got"])
-
-
-def _base_process(word: str) -> bool:
-    """'chamfer', 'buff': the base form of a process verb, used as a noun ("a buff")."""
-    base = VERB_FORMS.get(word)
-    return base == word and VERBS[base] is not OperationType.TRANSPORT

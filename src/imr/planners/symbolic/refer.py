@@ -89,7 +89,7 @@ class Referrer:
                 singular(ph.words[-1]) in GENERIC_WORKPIECE_NOUNS or self._names_workpiece(ph.words)
             )
         ):
-            owners = self.refer(ph.of, ctx)  # "Hub 2's parts": those that go onto Hub 2
+            owners = self.refer(ph.of, ctx)  # "B1's parts": those that go onto B1
             if owners.kind == "workpieces":
                 base = self.vocab.workpieces_matching(ph.words) or []
                 ids = [

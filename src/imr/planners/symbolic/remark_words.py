@@ -34,7 +34,7 @@ def harmless(tokens: list[Token]) -> bool:
             and after is not None
             and after.entity is None
             and (after.word not in _PHRASE_STARTS)
-        )  # "wants to have a look": no place
+        )  # "wants to check it": no place
         if w in GOAL_PREPS and not infinitive:
             return False  # "... to the belt": a move, not a remark
         if (
@@ -42,7 +42,7 @@ def harmless(tokens: list[Token]) -> bool:
             and not denied
             and not (after is not None and after.word in NEGATIONS | {"to"})
         ):
-            return False  # "A1 only wants a fine finish": a request, not a remark
+            return False  # "W1 just wants a polish": a request, not a remark
         base = VERB_FORMS.get(w)
         if base is not None and VERBS[base] is OperationType.TRANSPORT:
             if verb_form(w) in ("base", "third", "ing"):

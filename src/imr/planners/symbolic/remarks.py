@@ -19,6 +19,7 @@ from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
     VERB_FORMS,
     VERBS,
+    is_base_process,
     is_past_participle,
     singular,
 )
@@ -27,7 +28,8 @@ from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
 from imr.planners.symbolic.tokens import Token
 from imr.vocabulary import OperationType
 
-_SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
+#: Where a segment of a sentence ends: a remark, a kept part, a work-order step.
+SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})
 
 
 class RemarkParser(ClauseParser):
@@ -58,7 +60,7 @@ class RemarkParser(ClauseParser):
         while (
             (w := self.word()) in PROCESS_NOUNS
             or is_past_participle(w)
-            or (noun and VERB_FORMS.get(w) == w and VERBS[w] is not OperationType.TRANSPORT)
+            or (noun and is_base_process(w))
         ):
             base = VERB_FORMS.get(w, {"assembly": "assemble"}.get(w, w))
             if VERBS.get(base) is OperationType.TRANSPORT:
@@ -70,10 +72,10 @@ class RemarkParser(ClauseParser):
                 self.word(1) in PROCESS_NOUNS
                 or is_past_participle(self.word(1))
                 or self.word(1) == "then"
-                or (self.word(1) in ("a", "an") and VERB_FORMS.get(self.word(2)) == self.word(2))
+                or (self.word(1) in ("a", "an") and is_base_process(self.word(2)))
             ):
                 self.take()
-                if self.word() in ("a", "an"):  # "needs deburring and then a polish"
+                if self.word() in ("a", "an"):  # "needs a bevel and then a polish"
                     self.take()
                     noun = True
         if not verbs:
@@ -119,7 +121,7 @@ class RemarkParser(ClauseParser):
 
     def _machines_described(self, seg: list[Token]) -> bool:
         """Machines in a remark only say where something is or was ('on Pallet A',
-        'off the rack'), never where it goes ('..., reject bin')."""
+        'off pallet 1'), never where it goes ('..., scrap bin')."""
         for i, t in enumerate(seg):
             if t.entity is None or t.entity.kind != "machine":
                 continue
@@ -136,7 +138,7 @@ class RemarkParser(ClauseParser):
         return True
 
     def is_content_word(self, word: str) -> bool:
-        return word.isalpha() and word not in GOAL_PREPS and word not in _SEPARATORS
+        return word.isalpha() and word not in GOAL_PREPS and word not in SEPARATORS
 
     def _names_workpieces(self, ph: Phrase) -> bool:
         if ph.entity is not None:

@@ -43,7 +43,7 @@ class Resolver(PlaceReader):
         self.fixed: dict[str, str] = {}
         self.acted: set[str] = set()  # workpieces an earlier clause asked something of
         self.by_name: set[str] = set()  # workpieces a clause that asks something names by id
-        #: processes the instruction says a workpiece must not get: "don't polish them"
+        #: processes the instruction says a workpiece must not get: "don't bevel W2"
         self.without: dict[str, tuple[set[OperationType], str]] = {}
 
     def intents(self) -> list[Intent]:
@@ -95,7 +95,7 @@ class Resolver(PlaceReader):
         if not earlier:
             raise InstructionError(f"{ref.where} repeats nothing said before it")
         objects = self._objects(clauses[index].objects, ref)
-        for pp in clauses[index].preps:  # "same again for K2, on H2": its own base, checked
+        for pp in clauses[index].preps:  # "same again for C2, on H2": its own base, checked
             bases = set(ref.refer(pp.targets[0], self.ctx).ids)
             wrong = [
                 w for w in objects if self.scene.workpieces_by_id[w].assemble_onto not in bases
@@ -147,7 +147,7 @@ class Resolver(PlaceReader):
 
     def _named_by(self, verb: str, where: str) -> list[str]:
         """Where 'pack it' or 'bin it' puts a workpiece: the one machine named for it
-        ('Packing pallet', 'Quarantine bin'), or for 'bin' the scene's only bin."""
+        ('Packing table', 'Quarantine box'), or for 'bin' the scene's only bin."""
         named = [
             m.id
             for m in self.scene.machines
@@ -166,7 +166,7 @@ class Resolver(PlaceReader):
         self.ctx.topic = None
         near = Places(
             located=[(i, pp) for i in range(len(clause.topic)) for pp in clause.topic_preps]
-        )  # "The flange on the right rack goes ...": narrowed before it must be one
+        )  # "The plate on pallet 2 goes ...": narrowed before it must be one
         ids = self._objects(clause.topic, ref, near)
         self.ctx.mention(ids)
         return ids
@@ -268,7 +268,7 @@ class Resolver(PlaceReader):
         for ex in places.excluded:
             gone = set(ref.refer(ex, self.ctx).ids)
             objects = [w for w in objects if w not in gone]
-        if set(places.partners) & set(objects):  # "... gets welded onto it": onto what?
+        if set(places.partners) & set(objects):  # "weld it onto it": onto what?
             raise InstructionError(
                 f"{where} joins {', '.join(sorted(set(places.partners) & set(objects)))} onto "
                 "itself; name the part it goes onto"

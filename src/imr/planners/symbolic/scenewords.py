@@ -184,7 +184,7 @@ class SceneWords:
             options = AMBIGUOUS_PROCESSES[base]
             hosted = {o for o in options for m in self.scene.machines if m.hosts(o)}
             if len(hosted) > 1 and len(hosted - besides) == 1:
-                hosted -= besides  # "deburr + polish": the deburring is not the polish
+                hosted -= besides  # "deburr and polish W3": the deburring is not the polish
             if len(hosted) != 1:
                 either = " or ".join(sorted(o.value for o in AMBIGUOUS_PROCESSES[base]))
                 raise InstructionError(

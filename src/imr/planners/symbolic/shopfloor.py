@@ -5,20 +5,20 @@ tests/test_planner_shopfloor.py:
 
 | construction       | example                                       | reads as                  |
 |--------------------|-----------------------------------------------|---------------------------|
-| heading            | "Night shift: ...", "WO 4471 - ..."           | nothing (noted)           |
-| place heading      | "On PAL-IN, deburr the housings ..."          | the parts there           |
-| declarative remark | "Welder was down most of the night, ..."      | nothing; names for "it"   |
-| claim              | "A3 - chamfered by hand already, ..."         | nothing                   |
-| kept subject       | "B2 stays on Pallet A", "H3 is on hold"       | B2 is not touched (keep)  |
-| kept object        | "Don't touch C3", "leave the rest alone"      | C3 is not touched (keep)  |
-| exception          | "..., all except A2", "not HNG-3 though"      | A2 is not touched (keep)  |
-| deferred           | "The seals will be fitted later"              | not touched (keep)        |
-| forbidden process  | "No welding yet."                             | no weld anywhere (keep)   |
-| bare destination   | "... -> CNV-2", "polish, then outfeed conveyor"| a move there             |
-| light verb         | "give it a buff", "V3 gets a polish"          | the process               |
+| heading            | "Late shift: ...", "WO 1234 - ..."            | nothing (noted)           |
+| place heading      | "On pallet 2, polish the plates ..."          | the parts there           |
+| declarative remark | "The welder was down last night, ..."         | nothing; names for "it"   |
+| claim              | "W3 - beveled by hand already, ..."           | nothing                   |
+| kept subject       | "W2 stays on pallet 1", "W3 is on hold"       | W2 is not touched (keep)  |
+| kept object        | "Don't touch W3", "leave the others alone"    | W3 is not touched (keep)  |
+| exception          | "..., all except W2", "not W5, though"        | W2 is not touched (keep)  |
+| deferred           | "The caps will be fitted later"               | not touched (keep)        |
+| forbidden process  | "No welding today."                           | no weld anywhere (keep)   |
+| bare destination   | "... -> Belt 2", "polish, then conveyor belt"  | a move there              |
+| light verb         | "give W1 a polish", "W3 gets a bevel"         | the process               |
 | causative          | "get R1 welded on", "have them end up on P2"  | the process, the move     |
-| no such process    | "don't polish them", "no processing"          | none for them (keep)      |
-| subject pronoun    | "..., after that they go on the pallet"       | a move of them            |
+| no such process    | "don't bevel W2", "no work on that one"       | none for them (keep)      |
+| subject pronoun    | "..., after that they go to the belt"         | a move of them            |
 | work-order step    | "polish only", "no deburr"                    | the step; nothing         |
 
 (keep): in `imr.planners.symbolic.keep`.
@@ -35,15 +35,16 @@ from imr.planners.symbolic.function_words import (
     GOAL_PREPS,
     MODALS,
 )
-from imr.planners.symbolic.keep import SEPARATORS, KeepParser, T
+from imr.planners.symbolic.keep import KeepParser, T
 from imr.planners.symbolic.lexicon import (
-    PROCESS_NOUNS,
     STATE_ADJECTIVES,
     VERB_FORMS,
     VERBS,
     is_past_participle,
+    process_word,
 )
 from imr.planners.symbolic.remark_words import harmless
+from imr.planners.symbolic.remarks import SEPARATORS
 from imr.planners.symbolic.shopfloor_words import (
     HEADING_WORDS,
     KEEP_VERBS,
@@ -61,14 +62,14 @@ class ShopFloorParser(KeepParser):
     # -- headings and remarks --------------------------------------------------------------
 
     def _heading_prefix(self) -> list[Prep] | None:
-        """'Night shift:', 'WO 5520 / WZ-3', 'Sort list, sorting conveyor:' (the parts on
+        """'Late shift:', 'WO 1234 / CELL-7', 'List, pallet 2:' (the parts on
         that conveyor): words before a colon or dash that name no workpiece and ask nothing.
         Returns the places it names (empty for a plain heading), None if there is none."""
         end = next(
             (i for i, t in enumerate(self.tokens) if t.entity is None and t.word in (":", "-")),
             None,
         )
-        if end is None or end >= len(self.tokens) - 1:  # a line of its own: "WO 5520 / WZ-3"
+        if end is None or end >= len(self.tokens) - 1:  # a line of its own: "WO 1234 / CELL-7"
             end = len(self.tokens) if end is None else end
             if not self._heading_words(self.tokens[:end]) or any(
                 t.word == "->" or t.word in GOAL_PREPS for t in self.tokens
@@ -108,7 +109,7 @@ class ShopFloorParser(KeepParser):
         return self._stays_clause([], [], start, nothing=True)
 
     def _subject_pronoun(self) -> Phrase | None:
-        """'..., after that they go on the packing pallet', 'so it can go straight to ...':
+        """'..., after that they go to the belt', 'so it can go on to ...':
         a pronoun subject before its verb; the verb's object."""
         if self.word() not in ("it", "they"):
             return None
@@ -131,7 +132,7 @@ class ShopFloorParser(KeepParser):
 
     @staticmethod
     def _heading_words(head: list[Token]) -> bool:
-        """Whether `head` is only heading words ("Night shift", "For the morning crew"),
+        """Whether `head` is only heading words ("Late shift", "For the day crew"),
         codes ("WO 4471", "WZ-3") and machines: it names no part and asks nothing."""
         for t in head:
             if t.entity is not None:
@@ -144,7 +145,7 @@ class ShopFloorParser(KeepParser):
         return True
 
     def _declarative(self) -> Clause | None:
-        """'Welder was down most of the night', 'F2 is out of flat', 'C3 came back from
+        """'The welder was down last night', 'W2 is bent', 'W3 came back from
         final inspection with a crack': a segment that states and asks nothing. Its
         workpieces are what the next pronoun means."""
         start = self.pos
@@ -168,7 +169,7 @@ class ShopFloorParser(KeepParser):
         about_parts = first.entity is not None or first.word in ("it", "they", "them")
         kept = LATER_WORDS | STAY_VERBS | {"hold"} if about_parts else frozenset()
         if words & (kept | {"->"}) or not harmless(seg):
-            return None  # "The seals will be fitted later" keeps them out: not a remark
+            return None  # "The caps will be fitted later" keeps them out: not a remark
         if not self._machines_described(seg):
             return None
         objects = [
@@ -176,7 +177,7 @@ class ShopFloorParser(KeepParser):
             for t in seg
             if t.entity is not None and t.entity.kind == "workpiece"
         ]
-        try:  # "The pump housings weren't started": what the next "them" means
+        try:  # "The plates weren't started": what the next "them" means
             subject = self.phrases()
             if all(self._names_workpieces(p) for p in subject):
                 objects = subject
@@ -188,7 +189,7 @@ class ShopFloorParser(KeepParser):
         return clause
 
     def _claim(self) -> bool:
-        """'chamfered by hand already', 'already chamfered and fine', 'pre-beveled
+        """'beveled by hand already', 'already beveled and fine', 'pre-beveled
         upstream': a process said to be done, in a work-order step."""
         end = self._segment_end()
         seg = self.tokens[self.pos : end]
@@ -205,7 +206,7 @@ class ShopFloorParser(KeepParser):
     # -- work-order steps ------------------------------------------------------------------
 
     def _bare_move(self) -> Clause | None:
-        """'-> CNV-2', 'then outfeed conveyor', 'straight into the reject bin', 'into the
+        """'-> Belt 2', 'then conveyor belt', 'straight into the scrap bin', 'into the
         rework bin with it': a destination where a verb would be, read as a move there."""
         start = self.pos
         arrow = self.word() == "->"
@@ -231,8 +232,8 @@ class ShopFloorParser(KeepParser):
         if not (arrow or prep or self.at_end() or self.word() in SEPARATORS):
             self.pos = start
             return None
-        if not (arrow or prep) and target.words and self._process_word_in(target.words[-1]):
-            self.pos = start  # "rough polishing, then fine polishing": processes, not places
+        if not (arrow or prep) and target.words and process_word(target.words[-1]):
+            self.pos = start  # "fine polishing" can name a table too: here a process, not a place
             return None
         first = self.tokens[start]
         verb = Verb("move", T, first.text)
@@ -244,21 +245,27 @@ class ShopFloorParser(KeepParser):
         self._adjuncts(clause)
         return clause
 
-    @staticmethod
-    def _process_word_in(word: str) -> bool:
-        base = VERB_FORMS.get(word)
-        return word in PROCESS_NOUNS or (base is not None and VERBS[base] is not T)
-
-    def _give(self) -> Clause | None:
-        """'give it a buff', 'give the flanges a quick polish': the process, on them."""
-        if self.word() not in ("give", "gave") or not self.starts_phrase(1):
-            return None
+    def _parts_after(self, verbs: tuple[str, ...]) -> list[Phrase] | None:
+        """The workpieces after one of `verbs` ("give them ...", "get W1 ..."), read on;
+        None, and nothing read, when no such verb and parts are here."""
         start = self.pos
+        if self.word() not in verbs or not self.starts_phrase(1):
+            return None
         self.take()
         try:
             objects = self.phrases()
         except InstructionError:
+            objects = []
+        if not objects or not all(self._names_workpieces(p) for p in objects):
             self.pos = start
+            return None
+        return objects
+
+    def _give(self) -> Clause | None:
+        """'give it a buff', 'give the flanges a quick polish': the process, on them."""
+        start = self.pos
+        objects = self._parts_after(("give", "gave"))
+        if objects is None:
             return None
         if self.word() not in ("a", "an", "another"):
             self.pos = start
@@ -279,19 +286,11 @@ class ShopFloorParser(KeepParser):
         return clause
 
     def _causative(self) -> Clause | None:
-        """'get Rib 1 and Rib 2 welded onto plate 1', 'have it polished', 'have them end up
-        on the packing pallet': the process (or the move) on those parts."""
+        """'get R1 and R2 welded onto B1', 'have W1 polished', 'have them end up
+        on the belt': the process (or the move) on those parts."""
         start = self.pos
-        if self.word() not in ("get", "have", "gets", "has") or not self.starts_phrase(1):
-            return None
-        self.take()
-        try:
-            objects = self.phrases()
-        except InstructionError:
-            self.pos = start
-            return None
-        if not all(self._names_workpieces(p) for p in objects):
-            self.pos = start
+        objects = self._parts_after(("get", "have", "gets", "has"))
+        if objects is None:
             return None
         if self.word() == "end" and self.word(1) == "up" and self.is_prep(2):
             t = self.take()

@@ -1,6 +1,6 @@
 """Words of shop-floor writing: politeness and time fillers, the words that keep a part
 out of the job ("leave", "hold", "not today"), the words of declarative remarks, and
-headings ("Night shift:", "WO 4471"). The constructions that use them are in
+headings ("Late shift:", "WO 1234"). The constructions that use them are in
 `imr.planners.symbolic.shopfloor`."""
 
 from __future__ import annotations
@@ -63,17 +63,17 @@ FILLER_PHRASES: tuple[str, ...] = (
 #: One-word fillers.
 FILLER_WORDS = frozenset(words("pls plz thanks thx cheers today asap ok okay"))
 
-#: "Don't touch C3", "leave the rest alone", "hold V3 back": verbs that keep a part out.
+#: "Don't touch W3", "leave the others alone", "hold W2 back": verbs that keep a part out.
 KEEP_VERBS = frozenset(words("touch move process run use bother disturb start handle"))
-#: "B2 stays", "Hub 1's parts stay on their trays", "K1 can wait": a subject kept out.
+#: "W2 stays", "the base's parts stay on the rack", "W4 can wait": a subject kept out.
 STAY_VERBS = frozenset(
     words("stay stays remain remains wait waits sit sits hold holds keep keeps rest rests")
 )
-#: "... come later", "... not today", "... for tomorrow": not part of this job.
+#: "... come later", "... not today", "... for Monday": not part of this job.
 LATER_WORDS = frozenset(words("later tomorrow tomorrows tomorrow's afterwards_later next_shift"))
-#: "leave it alone", "leave them where they are", "as it is".
+#: "leave W1 alone", "leave them where they are", "as it is".
 LEAVE_ENDINGS = frozenset(words("alone untouched be put"))
-#: Words that name the job itself: "not on this WO", "not this job", "not part of the run".
+#: Words that name the job itself: "not on this order", "not this job", "not in the run".
 JOB_WORDS = frozenset(words("wo job order run batch list lot ticket"))
 
 #: Words a declarative remark is recognised by: it states, it does not ask.
@@ -84,7 +84,7 @@ STATE_VERBS = frozenset(
         "looks look seems seem wants want"
     )
 )
-#: Words that begin a heading: "Night shift:", "Heads up:", "WO 4471 -", "For the morning crew:".
+#: Words that begin a heading: "Late shift:", "Heads up:", "WO 1234 -", "For the day crew:".
 HEADING_WORDS = frozenset(
     words(
         "shift night late lates early earlies day days morning afternoon evening crew handover "

@@ -32,7 +32,7 @@ class Phrase:
     of: Phrase | None = None  # "the edges of <of>", "<of>'s surface"
     modifiers: list[Prep] = field(default_factory=list)  # "clamped in the fixture"
     excluded: list[Phrase] = field(default_factory=list)  # "all plates except W2"
-    belongs: Phrase | None = None  # "the gussets that belong to base plate 1"
+    belongs: Phrase | None = None  # "the ribs that belong to B1"
     free: bool = False  # "whatever ...": a relative clause may follow without "that"
     others: bool = False  # "the other plates", "the rest"
     until: Entity | None = None  # "W1 to W3", "W1-W3": the last of a range
@@ -98,7 +98,7 @@ class Parsed:
     order: list[int]
     sentences: list[tuple[int, int]]  # character span of each sentence
     notes: list[str] = field(default_factory=list)  # words read as remarks, and so on
-    #: processes the instruction says not to do at all: "No welding yet."
+    #: processes the instruction says not to do at all: "No welding today."
     forbidden: list[OperationType] = field(default_factory=list)
 
 

@@ -19,7 +19,7 @@ _TOKEN = re.compile(r"\w+(?:-\w+)*|['\u2019]\w+|->|=>|[,;:.!?]|[\"'`\u201c\u201d
 _SPLIT_ID = re.compile(r"^([^\W\d_]+)(\d+)$")
 QUOTES = frozenset("\"'`\u201c\u201d\u2018\u2019()")
 SENTENCE_END = frozenset(".!?;")
-#: Words written with a period that ends no sentence: "deburred at prev. station".
+#: Words written with a period that ends no sentence: "beveled at the prev. table".
 ABBREVIATIONS = frozenset(
     [
         "prev",
@@ -38,8 +38,8 @@ ABBREVIATIONS = frozenset(
         "resp",
     ]
 )
-#: Shop-floor signs, read as the words they stand for: "P7 + P8", "Shell 1 / Shell 2",
-#: "chamfer -> OUT-1", "... | P9: ...", a dash of any width.
+#: Shop-floor signs, read as the words they stand for: "W1 + W2", "W1 / W2",
+#: "bevel -> Belt 2", "... | W3: ...", a dash of any width.
 SIGNS = {
     "+": "and",
     "&": "and",
@@ -188,7 +188,7 @@ def sentences(tokens: list[Token]) -> list[list[Token]]:
     for i, tok in enumerate(tokens):
         nxt = tokens[i + 1] if i + 1 < len(tokens) else None
         if tok.text == "." and current and current[-1].word in ABBREVIATIONS and nxt:
-            continue  # "prev. station": an abbreviation, not the end of a sentence
+            continue  # "at the prev. table": an abbreviation, not the end of a sentence
         if tok.word in SENTENCE_END and tok.entity is None:
             if current and not (len(current) == 1 and current[0].word.isdigit()):
                 out.append(current)

@@ -70,7 +70,7 @@ _FUNCTION = (
 )
 
 
-#: Words that follow a subject and are no part of it: "Seals stay on Tray 2".
+#: Words that follow a subject and are no part of it: "Caps stay on the rack".
 _NOT_NOUNS = (
     STAY_VERBS
     | LATER_WORDS
@@ -130,7 +130,7 @@ class WordClasses(Cursor):
         if w in _FUNCTION or w.isdigit() or w in MODALS:
             return False
         if w in _NOT_NOUNS and singular(w) not in self.vocab.vocabulary:
-            return False  # "the seals stay", "the brackets come later"
+            return False  # "the caps stay", "the plates come later"
         if w in DESCRIPTIVE and (self.is_prep(k + 1) or self.word(k + 1) in DESCRIPTIVE):
             return False
         form = verb_form(w)
