@@ -70,7 +70,8 @@ def test_capacity_is_what_makes_it_six(polishing: DisjunctiveGraph) -> None:
 
 
 def test_unknown_solver_lists_the_valid_names() -> None:
-    with pytest.raises(UnknownNameError, match="choose one of: cpsat, fifo"):
+    names = "cpsat, dispatch, fifo, mopnr, mwkr, spt"
+    with pytest.raises(UnknownNameError, match=f"choose one of: {names}"):
         get_solver("gurobi")
 
 
@@ -133,4 +134,4 @@ def test_cpsat_keeps_the_fifo_schedule_when_it_runs_out_of_time() -> None:
     result = solve(build_graph(scene, plan), "cpsat", SolverOptions(time_limit=0.01, workers=1))
     assert result.status is SolveStatus.FEASIBLE
     assert result.schedule is not None
-    assert "FIFO" in result.message
+    assert "schedule is returned" in result.message

@@ -57,3 +57,40 @@ def test_every_command_is_registered_for_the_library_and_the_tests() -> None:
     names = {c.name or c.callback.__name__ for c in app.registered_commands if c.callback}
     assert {"validate", "schema", "run", "schedule"} <= names
     assert len(COMMAND_MODULES) == len(set(COMMAND_MODULES))
+
+
+def test_the_top_level_help_loads_no_command_module() -> None:
+    for args in ((), ("--help",)):
+        loaded = _modules(*args)
+        assert not loaded & {*HEAVY, "pydantic"}, sorted(loaded & {*HEAVY, "pydantic"})
+
+
+def test_the_help_index_reads_as_the_registered_commands() -> None:
+    """`imr --help` is drawn from the index: it must say what the real commands say."""
+    from typer.testing import CliRunner
+
+    from imr.cli import app, index_app
+
+    runner = CliRunner()
+    env = {"COLUMNS": "120", "TERM": "dumb"}
+    fast = runner.invoke(index_app(), ["--help"], env=env)
+    full = runner.invoke(app, ["--help"], env=env)
+    assert fast.exit_code == full.exit_code == 0
+    assert fast.output == full.output
+    assert "schedule" in fast.output and "bench" in fast.output
+
+
+def test_every_command_is_in_the_index_with_its_module() -> None:
+    from imr.cli import COMMANDS, app
+
+    for command in app.registered_commands:
+        name = command.name or command.callback.__name__
+        module = command.callback.__module__.removeprefix("imr.cli.")
+        assert name in COMMANDS and module in COMMANDS[name].modules, name
+    groups = {g.name for g in app.registered_groups}
+    for group in app.registered_groups:
+        entry = COMMANDS[group.name or ""]
+        for sub in group.typer_instance.registered_commands:
+            assert sub.callback.__module__.removeprefix("imr.cli.") in entry.modules
+    assert groups == {name for name, entry in COMMANDS.items() if entry.group}
+    assert len(COMMANDS) == len(app.registered_commands) + len(groups)

@@ -39,8 +39,9 @@ def _durations_and_robots(graph: DisjunctiveGraph, schedule: Schedule) -> Iterab
             continue
         if slot.start < 0:
             yield f"{n.id} starts at {slot.start}, before time 0"
-        if slot.end - slot.start != n.duration:
-            yield f"{n.id} lasts {slot.end - slot.start} steps but its duration is {n.duration}"
+        duration = n.duration_on(slot.robot)
+        if slot.end - slot.start != duration:
+            yield f"{n.id} lasts {slot.end - slot.start} steps but its duration is {duration}"
         if n.robot is not None and slot.robot != n.robot:
             yield f"{n.id} runs on {slot.robot} but is allocated to {n.robot}"
         elif n.robot is None and n.candidates and slot.robot not in n.candidates:

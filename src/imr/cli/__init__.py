@@ -2,34 +2,73 @@
 
 Commands are registered by importing their modules, and importing all of them costs
 seconds (OR-Tools, the OpenAI client, matplotlib, the bench). So `imr.cli.app` loads them
-on first use, and `main()` loads only the module of a light command (`validate`,
-`schema`, `examples`): an editor that validates a scene on every save does not wait for
-the solver to load. tests/test_startup.py checks which modules each path imports.
+on first use, and `main()` loads only the modules of the command it was given: an editor
+that validates a scene on every save does not wait for the solver to load. `imr --help`
+loads none: it is drawn from `COMMANDS`, an index of every command with its module and
+its one-line help, which tests/test_startup.py checks against the registered commands
+(the same help text, character for character). Add a command to its module and a line
+here.
 """
 
 from __future__ import annotations
 
 import importlib
 import sys
-from typing import Any
+from typing import Any, NamedTuple
 
 from imr.cli.core import app as _app
 
-#: Every module that registers commands.
-COMMAND_MODULES = (
-    "bench",
-    "bench_prompt",
-    "execution",
-    "inputs",
-    "llm",
-    "program",
-    "report",
-    "run",
-    "scheduling",
-    "tree",
-)
-#: Commands whose module is all they need, by name.
-LIGHT_COMMANDS = {"validate": "inputs", "schema": "inputs", "examples": "inputs"}
+
+class Entry(NamedTuple):
+    modules: tuple[str, ...]  # the modules under imr.cli that register it
+    summary: str  # its line in `imr --help`
+    group: bool = False  # a group of subcommands (`imr bench ...`)
+
+
+#: Every command, in the order `imr --help` lists them.
+COMMANDS: dict[str, Entry] = {
+    "schedule": Entry(
+        ("scheduling",), "Schedule a task plan in a scene and print the checked schedule."
+    ),
+    "graph": Entry(
+        ("scheduling",), "Export the disjunctive graph G (or, with --solve, the schedule graph F)."
+    ),
+    "jssp": Entry(
+        ("scheduling",),
+        "Solve a classic job-shop instance; print makespan, status, bound and time.",
+    ),
+    "execute": Entry(
+        ("execution",),
+        "Run PROGRAM for PLAN in SCENE (in the sandbox); print the outcome and final status.",
+    ),
+    "validate": Entry(
+        ("inputs",),
+        "Check a scene (and optionally a plan or goals); print one line per problem.",
+    ),
+    "schema": Entry(("inputs",), "Print the JSON Schema of scene, plan or goals files."),
+    "examples": Entry(
+        ("inputs",), "List the bundled example cells (use them with --example NAME)."
+    ),
+    "program": Entry(
+        ("program",),
+        "Generate the program P for a plan, run it in the simulator, report the outcome.",
+    ),
+    "report": Entry(
+        ("report",),
+        "Rebuild the self-contained HTML report (and its PNG figures) of a run or a benchmark.",
+    ),
+    "run": Entry(
+        ("run",),
+        "Plan, schedule, generate the program, run it in the simulator and check the result.",
+    ),
+    "bench": Entry(
+        ("bench", "bench_prompt"), "IMR-Bench: run methods, list and show tasks.", group=True
+    ),
+    "llm": Entry(("llm",), "Local models: an OpenAI-compatible server on this machine.", True),
+    "tree": Entry(("tree",), "Validate, show and synthesize operation process trees.", True),
+}
+#: Every module that registers commands, in the order that lists them as `COMMANDS` does.
+COMMAND_MODULES = tuple(dict.fromkeys(m for entry in COMMANDS.values() for m in entry.modules))
 
 
 def load_commands(modules: tuple[str, ...] = COMMAND_MODULES) -> None:
@@ -44,10 +83,38 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'imr.cli' has no attribute {name!r}")
 
 
+def index_app() -> Any:
+    """An app with every command's name and summary and no code behind them: enough to
+    print `imr --help` without importing any command module."""
+    import typer
+
+    index = typer.Typer(
+        name=_app.info.name,
+        help=_app.info.help,
+        no_args_is_help=True,
+        add_completion=False,
+        pretty_exceptions_enable=False,
+    )
+    for name, entry in COMMANDS.items():
+        if entry.group:
+            index.add_typer(typer.Typer(help=entry.summary), name=name)
+        else:
+            index.command(name, help=entry.summary)(_never_run)
+    return index
+
+
+def _never_run() -> None:  # pragma: no cover - the index only prints help
+    raise RuntimeError("the command index has no commands to run")
+
+
 def main() -> None:
-    command = sys.argv[1] if len(sys.argv) > 1 else ""
-    load_commands((LIGHT_COMMANDS[command],) if command in LIGHT_COMMANDS else COMMAND_MODULES)
+    args = sys.argv[1:]
+    if args in ([], ["--help"]):
+        index_app()()
+        return
+    entry = COMMANDS.get(args[0])
+    load_commands(entry.modules if entry is not None else COMMAND_MODULES)
     _app()
 
 
-__all__ = ["COMMAND_MODULES", "LIGHT_COMMANDS", "app", "load_commands", "main"]
+__all__ = ["COMMANDS", "COMMAND_MODULES", "Entry", "app", "index_app", "load_commands", "main"]

@@ -20,7 +20,7 @@ from imr.pipeline import NoScheduleError, RunOptions, RunResult, run
 from imr.planners import PLANNERS
 from imr.process_tree import load_tree
 from imr.programs.generators import GENERATORS
-from imr.report.tables import timeline_table
+from imr.report.tables import schedule_view
 from imr.scene import load_scene
 
 OFFLINE_NOTE = (
@@ -138,6 +138,9 @@ def run_command(
     cache: CacheOpt = None,
     offline: OfflineOpt = False,
     no_cache: NoCacheOpt = False,
+    wide: Annotated[
+        bool, typer.Option(help="Print the full table by robot and step, however many steps.")
+    ] = False,
 ) -> None:
     """Plan, schedule, generate the program, run it in the simulator and check the result."""
     if goals is not None and instruction:
@@ -171,7 +174,7 @@ def run_command(
     if result.planned is not None:
         out.print(_plan_table(result))
     if result.f is not None:
-        out.print(timeline_table(result.f))
+        out.print(schedule_view(result.f, out.size.width or 80, wide))
     _outcome(result)
     if out_dir is not None:
         from imr.report.run_files import write_run

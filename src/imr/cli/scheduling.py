@@ -17,7 +17,7 @@ from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot,
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.jobshop import load_jssp
 from imr.plan import load_plan
-from imr.report.tables import operations_table, summary_line, timeline_table
+from imr.report.tables import operations_table, schedule_view, summary_line
 from imr.scene import Scene, load_scene
 from imr.solvers import SOLVERS, SolveResult, SolverOptions, solve
 
@@ -72,6 +72,9 @@ def schedule(
     workers: WorkersOpt = 2,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of tables.")] = False,
     gantt: Annotated[Path | None, typer.Option(help="Write a Gantt chart (PNG/SVG/PDF).")] = None,
+    wide: Annotated[
+        bool, typer.Option(help="Print the full table by robot and step, however many steps.")
+    ] = False,
 ) -> None:
     """Schedule a task plan in a scene and print the checked schedule."""
     if gantt is not None:
@@ -92,7 +95,7 @@ def schedule(
         }
         out.print_json(json.dumps(doc))
         return
-    out.print(timeline_table(f))
+    out.print(schedule_view(f, out.size.width or 80, wide))
     out.print(operations_table(f))
     out.print(summary_line(result))
     if gantt is not None:

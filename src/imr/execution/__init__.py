@@ -32,7 +32,7 @@ def _operations(f: ScheduleGraph) -> list[dict[str, Any]]:
             "machine_2": n.machine_2,
             "robot": robots.get(n.id) or n.robot or "",
             "start": start[n.id],
-            "end": start[n.id] + n.duration,
+            "end": start[n.id] + n.duration_on(robots.get(n.id) or n.robot),
             "after": f.operation_predecessors(n.id),
         }
         for n in f.graph.nodes

@@ -32,7 +32,9 @@ class Node:
 
     `robot` is the allocated robot (None when the solver is to choose, or when the problem
     has no robots, as in classic job-shop instances). `candidates` lists the robots that
-    could do it, for flexible allocation.
+    could do it, for flexible allocation. `durations` gives a candidate's own duration
+    where it differs from `duration` (the flexible job shop: a slower machine takes
+    longer); `duration` is then the shortest, so bounds built on it stay valid.
     """
 
     id: str
@@ -44,6 +46,14 @@ class Node:
     machine_2: str | None = None
     robot: str | None = None
     candidates: tuple[str, ...] = ()
+    durations: tuple[tuple[str, int], ...] = ()
+
+    def duration_on(self, robot: str | None) -> int:
+        """How long this operation takes when `robot` does it."""
+        for candidate, duration in self.durations:
+            if candidate == robot:
+                return duration
+        return self.duration
 
     @property
     def is_transport(self) -> bool:
@@ -130,4 +140,6 @@ class DisjunctiveGraph:
         return tuple(s for s in self.stays if s.machine == machine)
 
     def total_duration(self) -> int:
-        return sum(n.duration for n in self.nodes)
+        """Every operation one after another, each at its longest: a horizon no schedule
+        needs to pass."""
+        return sum(max([n.duration, *(d for _, d in n.durations)]) for n in self.nodes)

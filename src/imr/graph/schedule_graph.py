@@ -9,6 +9,7 @@ finished" reproduces a feasible schedule, which is how the executor runs program
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
@@ -51,7 +52,8 @@ class ScheduleGraph:
 
     def earliest_starts(self) -> dict[str, int]:
         """Start each operation as soon as all its F-predecessors have finished."""
-        durations = {n.id: n.duration for n in self.graph.nodes}
+        slots = self.schedule.by_op
+        durations = {n.id: n.duration_on(slots[n.id].robot) for n in self.graph.nodes}
         start: dict[str, int] = {}
         for op in nx.topological_sort(self.digraph):
             if op in durations:
@@ -100,9 +102,35 @@ def left_shift(graph: DisjunctiveGraph, schedule: Schedule) -> Schedule:
 
     Exact solvers may leave idle steps that change nothing. No start moves later, so the
     makespan never grows; and no two intervals that were apart come to overlap, so every
-    constraint still holds.
+    constraint still holds. It computes what `orient(...).earliest_starts()` would, but
+    keeps only each operation's neighbour on its robot and machine (the rest of F's arcs
+    on a resource follow from those), so it stays fast on thousands of operations.
     """
-    start = orient(graph, schedule).earliest_starts()
+    allocated = allocate(graph, schedule.allocation)
+    slots = schedule.by_op
+    after: dict[str, set[str]] = {n.id: set() for n in allocated.nodes}
+    for arc in (*allocated.conjunctive, *_capacity_arcs(allocated, schedule)):
+        if arc.tail in after and arc.head in after:
+            after[arc.head].add(arc.tail)
+    for ops in _sequences(allocated):
+        ordered = sorted(ops, key=lambda op: (slots[op].start, slots[op].end))
+        for first, second in itertools.pairwise(ordered):
+            after[second].add(first)
+    start: dict[str, int] = {}
+    for op in sorted(after, key=lambda op: (slots[op].start, slots[op].end)):
+        start[op] = max((start[p] + slots[p].end - slots[p].start for p in after[op]), default=0)
     return Schedule.of(
         [Slot(s.op, start[s.op], start[s.op] + s.end - s.start, s.robot) for s in schedule.slots]
     )
+
+
+def _sequences(graph: DisjunctiveGraph) -> Iterable[list[str]]:
+    """The operations that share a robot, and those that share an exclusive machine."""
+    groups: dict[tuple[str, str], list[str]] = {}
+    exclusive = graph.resources.exclusive_machines
+    for n in graph.nodes:
+        if n.robot is not None:
+            groups.setdefault(("robot", n.robot), []).append(n.id)
+        if n.processing_machine in exclusive:
+            groups.setdefault(("machine", n.machine_1), []).append(n.id)
+    return groups.values()

@@ -1,7 +1,9 @@
 """Schedulers: orient the disjunctive graph G into a schedule, checked independently.
 
 Add a solver by writing one module with a class that has `name` and `solve(graph,
-options)`, and one line in `SOLVERS`.
+options)`, and one line in `SOLVERS`. `fifo` is the paper's heuristic; `mwkr`, `mopnr`
+and `spt` are classic dispatching rules on the same engine, `dispatch` the best of them
+all; `cpsat` is exact and starts from that best heuristic schedule.
 """
 
 from __future__ import annotations
@@ -13,11 +15,16 @@ from imr.errors import ScheduleCheckError, UnknownNameError
 from imr.graph.model import DisjunctiveGraph
 from imr.solvers.base import Solver, SolveResult, SolverOptions, SolveStatus
 from imr.solvers.cpsat import CpSatSolver
+from imr.solvers.dispatch import BestRuleSolver, DispatchSolver, Rule
 from imr.solvers.fifo import FifoSolver
 
 SOLVERS: dict[str, Callable[[], Solver]] = {
     "fifo": FifoSolver,
     "cpsat": CpSatSolver,
+    "mwkr": lambda: DispatchSolver(Rule.MWKR),
+    "mopnr": lambda: DispatchSolver(Rule.MOPNR),
+    "spt": lambda: DispatchSolver(Rule.SPT),
+    "dispatch": BestRuleSolver,
 }
 
 

@@ -3,8 +3,16 @@
 One interval per operation; precedence from C; no-overlap per robot and per exclusive
 machine; a cumulative per machine of finite capacity over the workpieces' stays. An
 operation without a fixed robot gets one optional interval per candidate robot, exactly
-one of them present, so the solver also chooses the allocation. The FIFO schedule, when
-FIFO finds one, is given as a hint.
+one of them present, so the solver also chooses the allocation.
+
+It starts from the best heuristic schedule (FIFO or a dispatching rule) as a hint, and
+the makespan is bounded below by the relaxations of `imr.solvers.bounds`: redundant for
+the search, but proved, so the result states a bound even when the search has not
+improved on it. On large models (`LARGE_MODEL` operations or more) proving optimality is
+out of reach within seconds and the bound comes from those relaxations anyway, so every
+worker improves the schedule by large-neighbourhood search instead (CP-SAT's
+`use_lns_only`): on the ~1,000-operation lines of benchmarks/scale_bench.py that finds
+shorter schedules in the same time than the default portfolio.
 """
 
 from __future__ import annotations
@@ -19,7 +27,16 @@ from imr.graph.model import SOURCE, TERMINAL, DisjunctiveGraph
 from imr.graph.schedule_graph import left_shift
 from imr.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolverOptions, SolveStatus
-from imr.solvers.fifo import FifoSolver
+from imr.solvers.bounds import lower_bound
+from imr.solvers.dispatch import best_heuristic, sample_mwkr
+
+#: From this many operations on, search only for better schedules (see the module).
+LARGE_MODEL = 500
+#: The share of the time limit that large models spend on randomized dispatching first.
+SAMPLING_SHARE = 0.4
+#: Seconds per operation kept back from the search for reading and left-shifting the
+#: solution, so that the whole call stays within its time limit.
+FINISH_PER_OPERATION = 1e-4
 
 _STATUS = {
     cp_model.OPTIMAL: SolveStatus.OPTIMAL,
@@ -29,14 +46,15 @@ _STATUS = {
 
 
 class _Model:
-    def __init__(self, graph: DisjunctiveGraph) -> None:
+    def __init__(self, graph: DisjunctiveGraph, bound: int = 0) -> None:
         self.graph = graph
         self.model = cp_model.CpModel()
         self.horizon = graph.total_duration()
         self.start: dict[str, cp_model.IntVar] = {}
         self.end: dict[str, cp_model.IntVar] = {}
         self.choice: dict[str, dict[str, cp_model.IntVar]] = {}
-        self.makespan = self.model.new_int_var(0, self.horizon, "makespan")
+        self.interval: dict[str, cp_model.IntervalVar] = {}
+        self.makespan = self.model.new_int_var(min(bound, self.horizon), self.horizon, "makespan")
         self._operations()
         self._precedence()
         self._machines()
@@ -48,22 +66,30 @@ class _Model:
         m, h = self.model, self.horizon
         by_robot: dict[str, list[cp_model.IntervalVar]] = defaultdict(list)
         for n in self.graph.nodes:
-            s = m.new_int_var(0, h - n.duration, f"start_{n.index}")
-            e = m.new_int_var(n.duration, h, f"end_{n.index}")
+            shortest = n.duration_on(n.robot) if n.robot is not None else n.duration
+            s = m.new_int_var(0, h - shortest, f"start_{n.index}")
+            e = m.new_int_var(shortest, h, f"end_{n.index}")
             self.start[n.id], self.end[n.id] = s, e
-            interval = m.new_interval_var(s, n.duration, e, f"op_{n.index}")
-            if n.robot is not None:
-                by_robot[n.robot].append(interval)
-            elif n.candidates:
-                lits = {}
-                for r in n.candidates:
-                    lit = m.new_bool_var(f"alloc_{n.index}_{r}")
-                    lits[r] = lit
-                    name = f"op_{n.index}_{r}"
-                    interval_r = m.new_optional_fixed_size_interval_var(s, n.duration, lit, name)
-                    by_robot[r].append(interval_r)
-                m.add_exactly_one(lits.values())
-                self.choice[n.id] = lits
+            if n.robot is not None or not n.candidates:
+                interval = m.new_interval_var(s, shortest, e, f"op_{n.index}")
+                self.interval[n.id] = interval
+                if n.robot is not None:
+                    by_robot[n.robot].append(interval)
+                continue
+            lits = {}
+            for r in n.candidates:
+                lit = m.new_bool_var(f"alloc_{n.index}_{r}")
+                lits[r] = lit
+                size = n.duration_on(r)
+                interval_r = m.new_optional_interval_var(s, size, e, lit, f"op_{n.index}_{r}")
+                by_robot[r].append(interval_r)
+            m.add_exactly_one(lits.values())
+            self.choice[n.id] = lits
+            if n.durations:
+                size_var = m.new_int_var(n.duration, h, f"size_{n.index}")
+                self.interval[n.id] = m.new_interval_var(s, size_var, e, f"op_{n.index}")
+            else:
+                self.interval[n.id] = m.new_interval_var(s, n.duration, e, f"op_{n.index}")
         for intervals in by_robot.values():
             m.add_no_overlap(intervals)
 
@@ -77,11 +103,7 @@ class _Model:
         by_machine: dict[str, list[cp_model.IntervalVar]] = defaultdict(list)
         for n in self.graph.nodes:
             if n.processing_machine in exclusive:
-                by_machine[n.machine_1].append(
-                    self.model.new_interval_var(
-                        self.start[n.id], n.duration, self.end[n.id], f"mach_{n.index}"
-                    )
-                )
+                by_machine[n.machine_1].append(self.interval[n.id])
         for intervals in by_machine.values():
             self.model.add_no_overlap(intervals)
 
@@ -112,7 +134,7 @@ class _Model:
             robot = n.robot
             if n.id in self.choice:
                 robot = next(r for r, lit in self.choice[n.id].items() if solver.value(lit))
-            slots.append(Slot(n.id, start, start + n.duration, robot))
+            slots.append(Slot(n.id, start, start + n.duration_on(robot), robot))
         return Schedule.of(slots)
 
 
@@ -123,15 +145,24 @@ class CpSatSolver:
 
     def solve(self, graph: DisjunctiveGraph, options: SolverOptions) -> SolveResult:
         began = time.perf_counter()
-        model = _Model(graph)
-        warm = FifoSolver().solve(graph, options)
+        proved = lower_bound(graph)
+        model = _Model(graph, proved)
+        warm = best_heuristic(graph, options)
+        large = len(graph.nodes) >= LARGE_MODEL
+        if large:
+            until = began + SAMPLING_SHARE * options.time_limit
+            sampled = sample_mwkr(graph, until, options.seed).schedule
+            if sampled is not None and (warm.makespan is None or sampled.makespan < warm.makespan):
+                warm = SolveResult("mwkr", SolveStatus.FEASIBLE, sampled, proved, 0.0)
         if warm.schedule is not None:
             model.hint(warm.schedule)
         solver = cp_model.CpSolver()
-        remaining = options.time_limit - (time.perf_counter() - began)
+        finish = FINISH_PER_OPERATION * len(graph.nodes)
+        remaining = options.time_limit - (time.perf_counter() - began) - finish
         solver.parameters.max_time_in_seconds = max(remaining, 0.01)
         solver.parameters.num_workers = max(options.workers, 1)
         solver.parameters.random_seed = options.seed
+        solver.parameters.use_lns_only = large
         code = solver.solve(model.model)
         status = _STATUS.get(code, SolveStatus.UNKNOWN)
         if status is SolveStatus.INFEASIBLE:
@@ -140,18 +171,27 @@ class CpSatSolver:
         if status is SolveStatus.UNKNOWN:
             return self._fallback(warm, options, began)
         schedule = left_shift(graph, model.read(solver))
-        bound = math.ceil(solver.best_objective_bound - 1e-6)
+        bound = max(proved, math.ceil(solver.best_objective_bound - 1e-6))
+        if bound >= schedule.makespan:
+            status = SolveStatus.OPTIMAL
         return SolveResult(self.name, status, schedule, bound, time.perf_counter() - began)
 
     def _fallback(self, warm: SolveResult, options: SolverOptions, began: float) -> SolveResult:
-        """CP-SAT found nothing in time: keep the FIFO schedule rather than nothing."""
+        """CP-SAT found nothing in time: keep the best heuristic schedule rather than
+        nothing."""
         elapsed = time.perf_counter() - began
         if warm.schedule is None:
-            message = f"no schedule found within {options.time_limit:g} s (FIFO is stuck too)"
+            message = (
+                f"no schedule found within {options.time_limit:g} s "
+                "(FIFO and the dispatching rules are stuck too)"
+            )
             return SolveResult(
                 self.name, SolveStatus.UNKNOWN, None, warm.lower_bound, elapsed, message
             )
-        message = f"CP-SAT found no schedule within {options.time_limit:g} s; FIFO's is returned"
+        message = (
+            f"CP-SAT found no schedule within {options.time_limit:g} s; "
+            f"the {warm.solver} schedule is returned"
+        )
         return SolveResult(
             self.name, SolveStatus.FEASIBLE, warm.schedule, warm.lower_bound, elapsed, message
         )
