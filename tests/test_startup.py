@@ -62,7 +62,17 @@ def test_every_command_is_registered_for_the_library_and_the_tests() -> None:
 def test_the_top_level_help_loads_no_command_module() -> None:
     for args in ((), ("--help",)):
         loaded = _modules(*args)
-        assert not loaded & {*HEAVY, "pydantic"}, sorted(loaded & {*HEAVY, "pydantic"})
+        unwanted = {*HEAVY, "pydantic", "typer", "rich", "imr.errors"}
+        assert not loaded & unwanted, sorted(loaded & unwanted)
+
+
+def test_the_plain_help_lists_every_command_with_its_summary() -> None:
+    from imr.cli import COMMANDS, TITLE, index_text
+
+    text = index_text()
+    assert TITLE in text
+    for name, entry in COMMANDS.items():
+        assert any(line.split() == [name, *entry.summary.split()] for line in text.splitlines())
 
 
 def test_the_help_index_reads_as_the_registered_commands() -> None:

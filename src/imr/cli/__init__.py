@@ -4,10 +4,10 @@ Commands are registered by importing their modules, and importing all of them co
 seconds (OR-Tools, the OpenAI client, matplotlib, the bench). So `imr.cli.app` loads them
 on first use, and `main()` loads only the modules of the command it was given: an editor
 that validates a scene on every save does not wait for the solver to load. `imr --help`
-loads none: it is drawn from `COMMANDS`, an index of every command with its module and
-its one-line help, which tests/test_startup.py checks against the registered commands
-(the same help text, character for character). Add a command to its module and a line
-here.
+loads none, nor typer: it is printed as plain text from `COMMANDS`, an index of every
+command with its module and its one-line help. tests/test_startup.py checks the index
+against the registered commands (typer renders the same help from both, character for
+character). Add a command to its module and a line here.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import importlib
 import sys
 from typing import Any, NamedTuple
 
-from imr.cli.core import app as _app
+TITLE = "Industrial multi-robot task planning, scheduling and program generation."
 
 
 class Entry(NamedTuple):
@@ -79,7 +79,9 @@ def load_commands(modules: tuple[str, ...] = COMMAND_MODULES) -> None:
 def __getattr__(name: str) -> Any:
     if name == "app":  # the whole command line, every command registered
         load_commands()
-        return _app
+        from imr.cli.core import app
+
+        return app
     raise AttributeError(f"module 'imr.cli' has no attribute {name!r}")
 
 
@@ -89,8 +91,8 @@ def index_app() -> Any:
     import typer
 
     index = typer.Typer(
-        name=_app.info.name,
-        help=_app.info.help,
+        name="imr",
+        help=TITLE,
         no_args_is_help=True,
         add_completion=False,
         pretty_exceptions_enable=False,
@@ -107,14 +109,45 @@ def _never_run() -> None:  # pragma: no cover - the index only prints help
     raise RuntimeError("the command index has no commands to run")
 
 
+def index_text() -> str:
+    """`imr --help` as plain text, with nothing imported to draw it."""
+    width = max(len(name) for name in COMMANDS)
+    lines = [
+        "Usage: imr [OPTIONS] COMMAND [ARGS]...",
+        "",
+        f"  {TITLE}",
+        "",
+        "Options:",
+        "  --help  Show this message and exit.",
+        "",
+        "Commands:",
+        *(f"  {name:<{width}}  {entry.summary}" for name, entry in COMMANDS.items()),
+        "",
+        "Run `imr COMMAND --help` for a command's arguments and options.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     args = sys.argv[1:]
     if args in ([], ["--help"]):
-        index_app()()
-        return
+        sys.stdout.write(index_text())
+        raise SystemExit(0 if args else 2)  # as click does: no command is a usage error
     entry = COMMANDS.get(args[0])
     load_commands(entry.modules if entry is not None else COMMAND_MODULES)
-    _app()
+    from imr.cli.core import app
+
+    app()
 
 
-__all__ = ["COMMANDS", "COMMAND_MODULES", "Entry", "app", "index_app", "load_commands", "main"]
+__all__ = [
+    "COMMANDS",
+    "COMMAND_MODULES",
+    "TITLE",
+    "Entry",
+    "app",
+    "index_app",
+    "index_text",
+    "load_commands",
+    "main",
+]

@@ -15,11 +15,12 @@ from typing import ParamSpec, TypeVar
 import typer
 from rich.console import Console
 
+from imr.cli import TITLE
 from imr.errors import ImrError, InputError, InternalError, UserError
 
 app = typer.Typer(
     name="imr",
-    help="Industrial multi-robot task planning, scheduling and program generation.",
+    help=TITLE,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,

@@ -27,8 +27,8 @@ Job = tuple[int, int, int]  # head, length, tail
 
 def longest_chain(graph: DisjunctiveGraph) -> int:
     """The longest workpiece sequence: no schedule is shorter."""
-    heads = _heads(graph)
-    return max((heads[n.id] + n.duration for n in graph.nodes), default=0)
+    first = heads(graph)
+    return max((first[n.id] + n.duration for n in graph.nodes), default=0)
 
 
 def resource_load(graph: DisjunctiveGraph) -> int:
@@ -50,11 +50,11 @@ def resource_load(graph: DisjunctiveGraph) -> int:
 
 def heads_and_tails(graph: DisjunctiveGraph) -> int:
     """The strongest one-resource relaxation with heads and tails (see the module)."""
-    heads, tails = _heads(graph), _tails(graph)
+    before, after = heads(graph), tails(graph)
     best = 0
-    for jobs in _unary_resources(graph, heads, tails):
+    for jobs in _unary_resources(graph, before, after):
         best = max(best, jackson_preemptive(jobs))
-    for jobs, capacity in _shared_machines(graph, heads, tails):
+    for jobs, capacity in _shared_machines(graph, before, after):
         energy = -(-sum(p for _, p, _ in jobs) // capacity)
         best = max(best, min(r for r, _, _ in jobs) + energy + min(q for _, _, q in jobs))
     return best
@@ -110,22 +110,22 @@ def operation_order(graph: DisjunctiveGraph) -> list[str]:
     return order
 
 
-def _heads(graph: DisjunctiveGraph) -> dict[str, int]:
+def heads(graph: DisjunctiveGraph) -> dict[str, int]:
     """Earliest start of each operation: the longest chain of work before it."""
     preds, by_id = graph.predecessors, graph.by_id
-    heads: dict[str, int] = defaultdict(int)
+    found: dict[str, int] = defaultdict(int)
     for oid in operation_order(graph):
-        heads[oid] = max((heads[p] + by_id[p].duration for p in preds[oid]), default=0)
-    return heads
+        found[oid] = max((found[p] + by_id[p].duration for p in preds[oid]), default=0)
+    return found
 
 
-def _tails(graph: DisjunctiveGraph) -> dict[str, int]:
+def tails(graph: DisjunctiveGraph) -> dict[str, int]:
     """The longest chain of work that must follow each operation's end."""
     succ, by_id = _successors(graph), graph.by_id
-    tails: dict[str, int] = defaultdict(int)
+    found: dict[str, int] = defaultdict(int)
     for oid in reversed(operation_order(graph)):
-        tails[oid] = max((tails[s] + by_id[s].duration for s in succ[oid]), default=0)
-    return tails
+        found[oid] = max((found[s] + by_id[s].duration for s in succ[oid]), default=0)
+    return found
 
 
 def _unary_resources(

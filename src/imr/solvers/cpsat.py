@@ -27,7 +27,7 @@ from imr.graph.model import SOURCE, TERMINAL, DisjunctiveGraph
 from imr.graph.schedule_graph import left_shift
 from imr.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolverOptions, SolveStatus
-from imr.solvers.bounds import lower_bound
+from imr.solvers.bounds import heads, lower_bound, tails
 from imr.solvers.dispatch import best_heuristic, sample_mwkr
 
 #: From this many operations on, search only for better schedules (see the module).
@@ -46,10 +46,17 @@ _STATUS = {
 
 
 class _Model:
-    def __init__(self, graph: DisjunctiveGraph, bound: int = 0) -> None:
+    def __init__(self, graph: DisjunctiveGraph, bound: int = 0, horizon: int | None = None) -> None:
+        """`bound`: a proved lower bound on the makespan; `horizon`: the makespan of a
+        known schedule, so nothing longer need be looked at. With the heads and tails of
+        `imr.solvers.bounds` they narrow every operation's window to where it can lie in
+        a schedule no longer than that."""
         self.graph = graph
         self.model = cp_model.CpModel()
         self.horizon = graph.total_duration()
+        if horizon is not None:
+            self.horizon = min(self.horizon, horizon)
+        self.heads, self.tails = heads(graph), tails(graph)
         self.start: dict[str, cp_model.IntVar] = {}
         self.end: dict[str, cp_model.IntVar] = {}
         self.choice: dict[str, dict[str, cp_model.IntVar]] = {}
@@ -67,8 +74,10 @@ class _Model:
         by_robot: dict[str, list[cp_model.IntervalVar]] = defaultdict(list)
         for n in self.graph.nodes:
             shortest = n.duration_on(n.robot) if n.robot is not None else n.duration
-            s = m.new_int_var(0, h - shortest, f"start_{n.index}")
-            e = m.new_int_var(shortest, h, f"end_{n.index}")
+            earliest = self.heads[n.id]
+            latest = max(earliest, h - self.tails[n.id] - shortest)
+            s = m.new_int_var(earliest, latest, f"start_{n.index}")
+            e = m.new_int_var(earliest + shortest, max(h, latest + shortest), f"end_{n.index}")
             self.start[n.id], self.end[n.id] = s, e
             if n.robot is not None or not n.candidates:
                 interval = m.new_interval_var(s, shortest, e, f"op_{n.index}")
@@ -146,7 +155,6 @@ class CpSatSolver:
     def solve(self, graph: DisjunctiveGraph, options: SolverOptions) -> SolveResult:
         began = time.perf_counter()
         proved = lower_bound(graph)
-        model = _Model(graph, proved)
         warm = best_heuristic(graph, options)
         large = len(graph.nodes) >= LARGE_MODEL
         if large:
@@ -154,6 +162,7 @@ class CpSatSolver:
             sampled = sample_mwkr(graph, until, options.seed).schedule
             if sampled is not None and (warm.makespan is None or sampled.makespan < warm.makespan):
                 warm = SolveResult("mwkr", SolveStatus.FEASIBLE, sampled, proved, 0.0)
+        model = _Model(graph, proved, warm.makespan)
         if warm.schedule is not None:
             model.hint(warm.schedule)
         solver = cp_model.CpSolver()
