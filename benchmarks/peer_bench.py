@@ -1,7 +1,7 @@
 """imr's CP-SAT beside PyJobShop on classic (JSSP) and flexible (FJSP) job shops.
 
 Why: a peer built on the same engine (PyJobShop's OR-Tools CP-SAT model) shows whether
-imr's own model, with its FIFO hint and checker, gives up anything on the classic
+imr's own model, with its heuristic hint and checker, gives up anything on the classic
 instances. Each instance is loaded once into imr's graph (`load_jssp` / `load_fjsp`); the
 PyJobShop model is built from that same graph, and the two solvers run one after the
 other, with the same time limit, worker count and seed, alternating which goes first.
@@ -190,7 +190,7 @@ def peer_schedule(peer: PeerModel, solution: Any) -> Schedule:
 
 
 def run_imr(graph: DisjunctiveGraph, options: SolverOptions) -> dict[str, Any]:
-    """imr's CP-SAT; the wall time is measured around `solve` (model, FIFO hint, check)."""
+    """imr's CP-SAT; the wall time is measured around `solve` (model, heuristic hint, check)."""
     began = time.perf_counter()
     result = solve(graph, "cpsat", options)
     wall = time.perf_counter() - began
@@ -392,7 +392,8 @@ def markdown(data: dict[str, Any]) -> str:
         f"workers and seed {settings['seed']}, run one after the other on each instance, "
         f"alternating which goes first. {measured_on(meta)} PyJobShop {meta['pyjobshop']}. "
         "Times are wall times around each call: for imr, `solve(graph, 'cpsat')` (its CP-SAT "
-        "model, FIFO hint and checker; its time limit covers all of that); for PyJobShop, "
+        "model, heuristic hint (the best of FIFO and the dispatching rules) and checker; "
+        "its time limit covers all of that); for PyJobShop, "
         "building its model from the same graph and solving (its time limit is CP-SAT's "
         "alone). Gap = makespan / best known - 1 (the optimum on closed instances, the upper "
         "bound on open ones). Ratio = imr makespan / PyJobShop makespan (< 1: imr shorter). "
