@@ -104,3 +104,22 @@ def test_every_command_is_in_the_index_with_its_module() -> None:
             assert sub.callback.__module__.removeprefix("imr.cli.") in entry.modules
     assert groups == {name for name, entry in COMMANDS.items() if entry.group}
     assert len(COMMANDS) == len(app.registered_commands) + len(groups)
+
+
+def test_each_command_loaded_alone_is_still_a_command_of_imr() -> None:
+    """`main()` registers only the given command's modules; with one command registered,
+    typer would take the command's name for its first argument. Every command's help must
+    still read `Usage: imr NAME`."""
+    from imr.cli import COMMANDS
+
+    code = "import sys; from imr.cli import main; sys.argv = ['imr', {!r}, '--help']; main()"
+    env = {"COLUMNS": "120", "PATH": ""}
+    pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, "text": True, "env": env}
+    running = {
+        name: subprocess.Popen([sys.executable, "-c", code.format(name)], **pipes)  # type: ignore[call-overload]
+        for name in COMMANDS
+    }
+    for name, proc in running.items():
+        stdout, stderr = proc.communicate(timeout=120)
+        assert proc.returncode == 0, (name, stderr[-300:])
+        assert f"Usage: imr {name} " in stdout, (name, stdout[:300])

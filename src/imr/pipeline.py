@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from imr.errors import GoalsError, ImrError, InstructionError, Problem
-from imr.execution import ExecutionResult, execute
+from imr.execution import ExecutionResult, StopRecord, execute
 from imr.goals import GoalSpec, compile_goals, describe
 from imr.graph import DisjunctiveGraph, build_graph
 from imr.graph.schedule_graph import ScheduleGraph, orient
@@ -22,6 +22,7 @@ from imr.planners import PlanResult, get_planner
 from imr.process_tree import ProcessTree
 from imr.programs.generators import GenerationInputs, generate
 from imr.scene.models import Scene
+from imr.simulator.faults import FaultPlan
 from imr.solvers import SolveResult, SolverOptions, SolveStatus, solve
 
 STAGES = ("plan", "graph", "schedule", "program", "execute")
@@ -44,6 +45,10 @@ class RunOptions:
     goals: GoalSpec | None = None  # plan from these goals instead of an instruction
     goals_source: str = "goals"  # where they came from, for messages
     fallback: bool = True  # a heuristic that gets stuck hands over to CP-SAT (not in the bench)
+    faults: FaultPlan | None = None  # skill calls the simulator fails on purpose
+    on_fault: str = "continue"  # after a fault: run independent operations on, or "stop"
+    start: dict[str, Any] | None = None  # a resume: the recorded state and the put-downs
+    resumed: dict[str, Any] | None = None  # a resume: what it found (for the summary)
 
 
 @dataclass
@@ -81,9 +86,14 @@ class RunResult:
         return [g for g in self.goal if g not in set(self.reached)]
 
     @property
+    def stop(self) -> StopRecord | None:
+        """The safe stop, when a fault struck during execution."""
+        return None if self.execution is None else self.execution.stop
+
+    @property
     def ok(self) -> bool:
         return self.error is None and bool(
-            self.execution and self.execution.executable and not self.missed
+            self.execution and self.execution.executable and not self.missed and not self.stop
         )
 
     @property
@@ -125,7 +135,19 @@ class RunResult:
             "hints": list(getattr(self.error, "hints", ())),
             "timings_s": {k: round(v, 4) for k, v in self.timings.items()},
             "llm_usage": usage,
+            "stop": None if self.stop is None else _stop_summary(self.stop),
+            "resumed": self.options.resumed,
         }
+
+
+def _stop_summary(stop: StopRecord) -> dict[str, Any]:
+    return {
+        "fault": stop.fault.sentence(),
+        "policy": stop.policy,
+        "completed": stop.completed,
+        "interrupted": stop.interrupted,
+        "skipped": stop.skipped,
+    }
 
 
 Progress = Callable[[str, str], None]  # (stage, "start" | "done")
@@ -229,4 +251,6 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
         )
         result.program = generate(opts.generator, inputs)[1]
     with _stage(result, "execute", progress):
-        result.execution = execute(scene, result.f, result.program)
+        result.execution = execute(
+            scene, result.f, result.program, None, opts.faults, opts.on_fault, opts.start
+        )

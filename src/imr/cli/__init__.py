@@ -61,6 +61,10 @@ COMMANDS: dict[str, Entry] = {
         ("run",),
         "Plan, schedule, generate the program, run it in the simulator and check the result.",
     ),
+    "resume": Entry(
+        ("resume",),
+        "Finish a run that stopped on a fault: plan and run what remains of its goals.",
+    ),
     "bench": Entry(
         ("bench", "bench_prompt"), "IMR-Bench: run methods, list and show tasks.", group=True
     ),
@@ -97,6 +101,7 @@ def index_app() -> Any:
         add_completion=False,
         pretty_exceptions_enable=False,
     )
+    index.callback()(_never_run)
     for name, entry in COMMANDS.items():
         if entry.group:
             index.add_typer(typer.Typer(help=entry.summary), name=name)

@@ -1,7 +1,8 @@
 """The typer application and the one place where errors become exit codes.
 
 Exit codes: 0 success; 1 bad input (the message says what to fix); 2 bad usage;
-3 no schedule exists or none was found; 4 internal error (a bug in imr).
+3 no schedule exists or none was found; 4 internal error (a bug in imr); 5 the run
+stopped safely on a fault (injected with --fail; `imr resume` finishes it).
 """
 
 from __future__ import annotations
@@ -25,10 +26,18 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+@app.callback()
+def _group() -> None:
+    """Keeps `imr` a group of commands even when `main()` has registered only one (typer
+    would otherwise run that one command for every argument, its name included)."""
+
+
 out = Console(highlight=False, soft_wrap=True)
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 
-EXIT_INPUT, EXIT_NO_SCHEDULE, EXIT_INTERNAL = 1, 3, 4
+EXIT_INPUT, EXIT_NO_SCHEDULE, EXIT_INTERNAL, EXIT_STOPPED = 1, 3, 4, 5
 
 P = ParamSpec("P")
 R = TypeVar("R")

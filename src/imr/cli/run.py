@@ -10,7 +10,25 @@ from rich.progress import Progress, SpinnerColumn, TaskID, TextColumn, TimeElaps
 from rich.table import Table
 
 from imr import examples
-from imr.cli.core import EXIT_INPUT, EXIT_INTERNAL, EXIT_NO_SCHEDULE, app, err, friendly, out
+from imr.cli.core import (
+    EXIT_INPUT,
+    EXIT_INTERNAL,
+    EXIT_NO_SCHEDULE,
+    EXIT_STOPPED,
+    app,
+    err,
+    friendly,
+    out,
+)
+from imr.cli.fault_options import (
+    FailOpt,
+    FailRateOpt,
+    FailSeedOpt,
+    OnFaultOpt,
+    check_policy,
+    fault_plan,
+    print_stop,
+)
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.cli.scheduling import ExampleOpt, SolverName, SolverOpt
 from imr.errors import InputError, InternalError, UserError
@@ -141,6 +159,10 @@ def run_command(
     wide: Annotated[
         bool, typer.Option(help="Print the full table by robot and step, however many steps.")
     ] = False,
+    fail: FailOpt = None,
+    fail_rate: FailRateOpt = 0.0,
+    fail_seed: FailSeedOpt = 0,
+    on_fault: OnFaultOpt = "continue",
 ) -> None:
     """Plan, schedule, generate the program, run it in the simulator and check the result."""
     if goals is not None and instruction:
@@ -158,6 +180,7 @@ def run_command(
         planner=planner, solver=solver.value, generator=generator, time_limit=time_limit,
         llm=OpenAIBackend(config) if config.configured else None,
         tree=load_tree(tree) if tree else None, goals=spec, goals_source=str(goals),
+        faults=fault_plan(fail, fail_rate, fail_seed), on_fault=check_policy(on_fault),
     )  # fmt: skip
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
                   console=err, transient=not err.is_terminal) as bar:  # fmt: skip
@@ -181,4 +204,7 @@ def run_command(
 
         written = write_run(result, out_dir)
         out.print(f"wrote {len(written)} files to {out_dir}")
+    if result.stop is not None:
+        print_stop(result.stop, len(result.graph.nodes) if result.graph else 0, out_dir)
+        raise typer.Exit(EXIT_STOPPED)
     _fail(result)

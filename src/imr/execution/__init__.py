@@ -12,11 +12,23 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from imr.execution.result import ErrorKind, ExecutionError, ExecutionResult, TraceEntry
+from imr.errors import UserError
+from imr.execution.result import (
+    ErrorKind,
+    ExecutionError,
+    ExecutionResult,
+    FaultRecord,
+    StopRecord,
+    TraceEntry,
+)
 from imr.graph.schedule_graph import ScheduleGraph
 from imr.sandbox import Limits, check_program, run_job
 from imr.scene.models import Scene
+from imr.simulator.faults import FaultPlan
 from imr.skills import SKILLS
+
+#: What the executor does after a fault (see `execute`).
+ON_FAULT = ("continue", "stop")
 
 
 def _operations(f: ScheduleGraph) -> list[dict[str, Any]]:
@@ -40,20 +52,37 @@ def _operations(f: ScheduleGraph) -> list[dict[str, Any]]:
 
 
 def execute(
-    scene: Scene, f: ScheduleGraph, program: str, limits: Limits | None = None
+    scene: Scene,
+    f: ScheduleGraph | None,
+    program: str,
+    limits: Limits | None = None,
+    faults: FaultPlan | None = None,
+    on_fault: str = "continue",
+    start: dict[str, Any] | None = None,
 ) -> ExecutionResult:
-    """Run `program` for the operations of F in `scene`; never raises for program faults."""
+    """Run `program` for the operations of F in `scene`; never raises for program faults.
+
+    `faults`: skill calls to fail on purpose; `on_fault`: after a fault, let operations
+    that do not depend on it run on ("continue") or start nothing more ("stop"); `start`:
+    the recorded state to start from and the parts to put down first (a resume). F may be
+    None when nothing is left to run but the put-downs."""
     began = time.perf_counter()
     violations = check_program(program, SKILLS)
     if violations:
         first = violations[0]
         error = ExecutionError(kind=ErrorKind.STATIC, line=first.line, message=first.message)
         return ExecutionResult(executable=False, error=error, wall_time=time.perf_counter() - began)
-    job = {
+    if on_fault not in ON_FAULT:
+        raise UserError(f"on-fault policy {on_fault!r}: choose one of {', '.join(ON_FAULT)}")
+    job: dict[str, Any] = {
         "scene": scene.model_dump(mode="json"),
-        "operations": _operations(f),
+        "operations": [] if f is None else _operations(f),
         "program": program,
     }
+    if faults is not None and faults.active:
+        job |= {"faults": faults.to_json(), "on_fault": on_fault}
+    if start:
+        job["start"] = start
     raw = run_job(job, limits or Limits())
     try:
         result = ExecutionResult.model_validate(raw)
@@ -65,4 +94,14 @@ def execute(
     return result.model_copy(update={"wall_time": time.perf_counter() - began})
 
 
-__all__ = ["ErrorKind", "ExecutionError", "ExecutionResult", "Limits", "TraceEntry", "execute"]
+__all__ = [
+    "ON_FAULT",
+    "ErrorKind",
+    "ExecutionError",
+    "ExecutionResult",
+    "FaultRecord",
+    "Limits",
+    "StopRecord",
+    "TraceEntry",
+    "execute",
+]

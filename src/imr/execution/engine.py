@@ -21,7 +21,8 @@ from typing import Any
 
 from imr.sandbox.static import SAFE_BUILTINS, parse_source
 from imr.scene.models import Scene
-from imr.simulator.world import PROGRAM_FILENAME, ConflictError, SkillError, World
+from imr.simulator.faults import FaultPlan, Injector
+from imr.simulator.world import PROGRAM_FILENAME, ConflictError, FaultError, SkillError, World
 from imr.skills import bind
 
 _TYPE_ALIASES = {
@@ -135,16 +136,45 @@ def _assign_calls(calls: list[ast.Call], ops: list[OpRun]) -> dict[str, tuple[st
     return assigned
 
 
+@dataclass
+class Stop:
+    """What a fault left: the operations that completed, the one it interrupted, those
+    not started because they depend on it through F (or, with `stop`, all the rest)."""
+
+    policy: str
+    fault: dict[str, Any]
+    completed: list[str]
+    interrupted: str
+    skipped: list[str]
+
+
 class Engine:
-    def __init__(self, scene: Scene, ops: list[OpRun], program: str, output_limit: int) -> None:
+    def __init__(
+        self,
+        scene: Scene,
+        ops: list[OpRun],
+        program: str,
+        output_limit: int,
+        faults: dict[str, Any] | None = None,
+        on_fault: str = "continue",
+        start: dict[str, Any] | None = None,
+    ) -> None:
         self.world = World(scene)
         self.ops = sorted(ops, key=lambda o: (o.start, o.index))
         self.program = program
         self.output = io.StringIO()
         self.output_limit = output_limit
+        self.faults = FaultPlan.from_json(faults) if faults else None
+        self.on_fault = on_fault
+        self.start = start or {}
+        if self.start.get("state"):
+            self.world.start_from(self.start["state"])
         self.reserved: dict[str, set[str]] = defaultdict(set)
         for wid, state in self.world.workpieces.items():
             self.reserved[state.location].add(wid)
+        self.completed: list[str] = []
+        self.blocked: set[str] = set()
+        self.stop: Stop | None = None
 
     def _print(self, *args: Any, **_: Any) -> None:
         room = self.output_limit - self.output.tell()
@@ -158,7 +188,7 @@ class Engine:
 
     def _release(self, t: int) -> None:
         for op in self.ops:
-            if op.end != t:
+            if op.end != t or op.id in self.blocked:
                 continue
             for machine, holder in list(self.world.busy.items()):
                 if holder == op.id:
@@ -190,6 +220,9 @@ class Engine:
         namespace = self._namespace()
         exec(compile(defs, PROGRAM_FILENAME, "exec"), namespace)  # sandboxed: see module doc
         assigned = _assign_calls(calls, self.ops)
+        self._put_down()
+        if self.faults is not None and self.faults.active:
+            self.world.injector = Injector(self.faults)
         machines = self.world.machine_data
         done: set[str] = set()
         running: dict[str, OpRun] = {}
@@ -198,6 +231,8 @@ class Engine:
             self._release(t)
             done |= {o.id for o in self.ops if o.end <= t}
             for op in (o for o in self.ops if o.start == t):
+                if self._held_back(op):
+                    continue
                 self.world.step, self.world.operation, self.world.operation_robot = (
                     t,
                     op.id,
@@ -209,16 +244,73 @@ class Engine:
                 function = namespace.get(name)
                 if not callable(function):
                     raise ProgramFault(f"the program defines no function {name!r}", _line, op.id)
-                function(*[machines.get(a, a) if isinstance(a, str) else a for a in args])
+                try:
+                    function(*[machines.get(a, a) if isinstance(a, str) else a for a in args])
+                except FaultError as fault:
+                    self._stopped(op, fault)
+                    continue
+                self.completed.append(op.id)
         self.world.operation = self.world.operation_robot = None
         return {"steps": horizon}
 
+    def _held_back(self, op: OpRun) -> bool:
+        """After a fault: nothing that depends on the failed operation through F starts
+        (with the `stop` policy, nothing starts at all)."""
+        if self.stop is None:
+            return False
+        if self.on_fault == "stop" or any(p in self.blocked for p in op.after):
+            self.blocked.add(op.id)
+            self.stop.skipped.append(op.id)
+            return True
+        return False
+
+    def _stopped(self, op: OpRun, fault: FaultError) -> None:
+        self.blocked.add(op.id)
+        self.world.injector = None  # one fault per run: the cell is being stopped
+        record = {
+            "kind": fault.kind,
+            "operation": op.id,
+            "skill": fault.skill,
+            "step": op.start + 1,
+            "robot": op.robot,
+            "message": fault.message,
+            "operation_data": {
+                "type": op.type,
+                "workpiece": op.workpiece,
+                "machine_1": op.machine_1,
+                "machine_2": op.machine_2,
+            },
+        }
+        self.stop = Stop(self.on_fault, record, self.completed, op.id, [])
+
+    def _put_down(self) -> None:
+        """Before a resumed plan: each part left in a gripper goes down where resume chose."""
+        skills = bind(self.world)
+        for p in self.start.get("put_downs", []):
+            robot, machine = p["robot"], self.world.machine_data[p["machine"]]
+            self.world.operation, self.world.operation_robot = f"put-down {p['workpiece']}", robot
+            for device in sorted(self.world.robots[robot].devices_on):
+                skills["control_device"](robot, device, "off", machine)
+            point = skills["convert_to_robot"](robot, machine["Points"]["Place_Point"])
+            skills["move_by_path"](robot, skills["motion_plan"](robot, point))
+            skills["control_device"](robot, p["gripper"], "off", machine)
+            self.reserved[p["machine"]].add(p["workpiece"])
+        self.world.operation = self.world.operation_robot = None
+        if self.start:
+            self.world.initial = self.world.snapshot()["workpieces"]
+
 
 def run_program(
-    scene: Scene, ops: list[OpRun], program: str, output_limit: int = 20_000
+    scene: Scene,
+    ops: list[OpRun],
+    program: str,
+    output_limit: int = 20_000,
+    faults: dict[str, Any] | None = None,
+    on_fault: str = "continue",
+    start: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Execute and describe the outcome as JSON-ready data (never raises for program faults)."""
-    engine = Engine(scene, ops, program, output_limit)
+    engine = Engine(scene, ops, program, output_limit, faults, on_fault, start)
     error: dict[str, Any] | None = None
     steps = 0
     try:
@@ -235,7 +327,18 @@ def run_program(
     except Exception as exc:  # the program's own Python error: reported, never raised
         error = _error("runtime", engine, f"{type(exc).__name__}: {exc}", exc)
     world = engine.world
+    stop = engine.stop
     return {
+        "stop": None
+        if stop is None
+        else {
+            "policy": stop.policy,
+            "fault": stop.fault,
+            "completed": stop.completed,
+            "interrupted": stop.interrupted,
+            "skipped": stop.skipped,
+            "state": world.stop_state(),
+        },
         "executable": error is None,
         "error": error,
         "steps": steps,

@@ -51,6 +51,41 @@ class TraceEntry(BaseModel):
     detail: str
 
 
+class FaultRecord(BaseModel):
+    """A fault injected on purpose, where it struck."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    kind: str  # imr.simulator.faults.FaultKind
+    operation: str
+    skill: str
+    step: int
+    robot: str | None
+    message: str
+    operation_data: dict[str, Any] = Field(default_factory=dict)
+
+    def sentence(self) -> str:
+        return (
+            f"{self.kind.replace('_', ' ')} at step {self.step}, {self.operation} "
+            f"({self.skill}, {self.robot}): {self.message}"
+        )
+
+
+class StopRecord(BaseModel):
+    """The safe stop after a fault: what completed, what was interrupted, what was held
+    back, and the exact state of the cell (every part's place and states, every robot's
+    place, gripper and devices) for `imr resume`."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    policy: str  # "continue": independent operations ran on; "stop": nothing more started
+    fault: FaultRecord
+    completed: list[str]
+    interrupted: str
+    skipped: list[str]
+    state: dict[str, Any]
+
+
 class ExecutionResult(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -62,3 +97,4 @@ class ExecutionResult(BaseModel):
     status: list[str] = Field(default_factory=list, description="Status(P), e.g. 'W1 is polished'")
     output: str = ""
     wall_time: float = 0.0
+    stop: StopRecord | None = None

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from imr.report.faults import fault_section, has_fault_section
 from imr.report.figures import write_figures
 from imr.report.htmlkit import page
 from imr.report.load import read_run
@@ -43,6 +44,10 @@ def build_report(run_dir: Path, figures: bool = True) -> Path:
     states = step_states(files)
     drawing = CellDrawing(files.scene, states) if files.scene is not None else None
     body = [banner(files)]
+    nav = list(SECTIONS)
+    if has_fault_section(run_dir):
+        body.append(fault_section(run_dir))
+        nav.insert(0, ("faults", "Fault and resume"))
     body += [
         outcome_section(files),
         cell_section(files, drawing),
@@ -57,5 +62,5 @@ def build_report(run_dir: Path, figures: bool = True) -> Path:
         write_figures(files, drawing, run_dir)
     title = f"imr run report: {files.summary.get('scene') or run_dir.name}"
     path = run_dir / "report.html"
-    path.write_text(page(title, SECTIONS, "\n".join(body)), encoding="utf-8")
+    path.write_text(page(title, nav, "\n".join(body)), encoding="utf-8")
     return path

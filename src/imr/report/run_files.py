@@ -56,6 +56,8 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
                   "missed": result.missed, "executable": execution["executable"],
                   "error": execution["error"], "final_state": execution["final_state"]}  # fmt: skip
         written.append(_dump(out / "status.json", status))
+        if result.execution.stop is not None:  # what `imr resume` starts from
+            written.append(_dump(out / "fault.json", execution["stop"]))
     written.append(build_report(out))
     return written + [p for p in map(out.joinpath, FIGURES) if p.exists()]
 

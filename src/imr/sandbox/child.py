@@ -44,7 +44,15 @@ def main() -> None:
             "error": {"kind": "static", "line": first.line, "message": first.message},
         }
     else:
-        result = run_program(scene, ops, job["program"], job["limits"]["output_chars"])
+        result = run_program(
+            scene,
+            ops,
+            job["program"],
+            job["limits"]["output_chars"],
+            faults=job.get("faults"),
+            on_fault=job.get("on_fault", "continue"),
+            start=job.get("start"),
+        )
     out.write(json.dumps(result))
     out.flush()
 

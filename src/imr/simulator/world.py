@@ -14,7 +14,8 @@ from typing import Any
 
 from imr.errors import ImrError
 from imr.scene.models import Machine, Scene
-from imr.simulator.values import HOME_PLACE, Place, ScenePoint
+from imr.simulator.faults import Injector
+from imr.simulator.values import HOME, HOME_PLACE, Place, ScenePoint
 
 #: Standard point names every machine has (a scene may give their coordinates).
 STANDARD_POINTS = ("Photo_Point", "Place_Point")
@@ -25,6 +26,15 @@ class SkillError(ImrError):
 
     def __init__(self, skill: str, message: str) -> None:
         self.skill, self.message = skill, message
+        super().__init__(f"{skill}: {message}")
+
+
+class FaultError(ImrError):
+    """A fault injected on purpose (`imr.simulator.faults`): the skill call failed the way
+    a real cell's does, and the cell is left as that kind of fault leaves it."""
+
+    def __init__(self, kind: str, skill: str, message: str) -> None:
+        self.kind, self.skill, self.message = kind, skill, message
         super().__init__(f"{skill}: {message}")
 
 
@@ -128,6 +138,29 @@ class World:
         self.step = 0
         self.serial = 0
         self.trace: list[dict[str, Any]] = []
+        self.injector: Injector | None = None  # faults to inject, when asked for
+
+    def start_from(self, state: dict[str, Any]) -> None:
+        """Put the cell in a recorded state (`stop_state`), to resume a stopped run."""
+        for rid, r in state.get("robots", {}).items():
+            robot = self.robots[rid]
+            machine = r.get("machine")
+            robot.place = Place(machine, r.get("spot") or HOME) if machine else HOME_PLACE
+            robot.holding, robot.gripper = r.get("holding"), r.get("gripper")
+            robot.devices_on = set(r.get("devices_on", []))
+        for wid, w in state.get("workpieces", {}).items():
+            if wid in self.workpieces:
+                self.workpieces[wid] = WorkpieceState(w["location"], set(w["states"]))
+
+    def stop_state(self) -> dict[str, Any]:
+        """Everything a resume needs: every part's place and states, and where each robot
+        is, what it holds in which gripper and which devices are on."""
+        snapshot = self.snapshot()
+        for rid, r in self.robots.items():
+            snapshot["robots"][rid].update(
+                {"machine": r.place.machine, "spot": r.place.spot, "gripper": r.gripper}
+            )
+        return snapshot
 
     def next_serial(self) -> int:
         self.serial += 1

@@ -13,7 +13,8 @@ import functools
 from collections.abc import Callable
 from typing import Any
 
-from imr.simulator.world import World
+from imr.simulator.faults import DROPPED, FaultKind
+from imr.simulator.world import FaultError, World
 from imr.skills.devices import control_device
 from imr.skills.motion import convert_to_robot, motion_plan, move_by_path
 from imr.skills.perception import (
@@ -54,16 +55,42 @@ SKILLS: dict[str, Callable[..., Any]] = {
 
 
 def bind(world: World) -> dict[str, Callable[..., Any]]:
-    """Every skill with its world argument filled in, keyed by name."""
+    """Every skill with its world argument filled in, keyed by name. When the world has
+    faults to inject, each call first asks whether it fails."""
 
-    def bound(skill: Callable[..., Any]) -> Callable[..., Any]:
+    def bound(name: str, skill: Callable[..., Any]) -> Callable[..., Any]:
         @functools.wraps(skill)
         def call(*args: Any, **kwargs: Any) -> Any:
+            if world.injector is not None:
+                _maybe_fail(world, name)
             return skill(world, *args, **kwargs)
 
         return call
 
-    return {name: bound(skill) for name, skill in SKILLS.items()}
+    return {name: bound(name, skill) for name, skill in SKILLS.items()}
+
+
+def _maybe_fail(world: World, skill: str) -> None:
+    """Raise the injected fault of this call, if any, leaving the cell as it would be."""
+    robot = world.operation_robot
+    state = world.robots.get(robot) if robot is not None else None
+    holding = state.holding if state is not None else None
+    assert world.injector is not None
+    kind = world.injector.fault_for(world.operation, skill, holding is not None)
+    if kind is None:
+        return
+    if kind is FaultKind.DROPPED and state is not None and holding is not None:
+        world.workpieces[holding].location = DROPPED
+        state.holding, state.gripper = None, None
+        message = f"{robot!r} dropped {holding} while moving: it is out of the cell"
+    elif kind is FaultKind.NOT_FOUND:
+        message = "the camera found nothing where the part should be"
+    elif kind is FaultKind.DEVICE_ERROR:
+        message = "the device did not respond"
+    else:
+        message = f"{robot!r} was stopped by its operator"
+    world.record(skill, robot, f"FAULT {kind.value}: {message}")
+    raise FaultError(kind.value, skill, message)
 
 
 #: One line per skill for prompts: the call as programs write it, and what it does.
