@@ -70,3 +70,26 @@ def isolated_llm_environment(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) ->
     for name in ("IMR_LLM_MODEL", "OPENAI_BASE_URL", "OPENAI_API_KEY", "IMR_LLM_CACHE"):
         monkeypatch.delenv(name, raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg-cache"))
+
+
+# -- the browser (the report's and the web app's tests) ---------------------------------
+
+CHROMIUM = Path("/usr/bin/chromium")
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    if not CHROMIUM.exists():
+        pytest.fail(f"Chromium is missing at {CHROMIUM}: the report tests open reports in "
+                    "headless Chromium. Install it with `apt-get install -y chromium` (as root; "
+                    ".ci/run does this).", pytrace=False)  # fmt: skip
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        pytest.fail("playwright is missing: install the dev tools (pip install -e '.[dev]')")
+    with sync_playwright() as pw:
+        chromium = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS, headless=True)
+        yield chromium
+        chromium.close()

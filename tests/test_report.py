@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import shutil
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
@@ -36,9 +35,6 @@ from imr.scene import load_scene
 from tests.conftest import DATA
 from tests.llm_server import ScriptedLLM
 
-CHROMIUM = Path("/usr/bin/chromium")
-ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
 SCENE = load_scene(example_file("polishing", "scene.json"))
 PLAN = load_plan(example_file("polishing", "plan.json"), SCENE)
 INSTRUCTION = example_file("polishing", "instruction.txt").read_text().strip()
@@ -95,22 +91,6 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
 
 
 # -- the browser ----------------------------------------------------------------------
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    if not CHROMIUM.exists():
-        pytest.fail(f"Chromium is missing at {CHROMIUM}: the report tests open reports in "
-                    "headless Chromium. Install it with `apt-get install -y chromium` (as root; "
-                    ".ci/run does this).", pytrace=False)  # fmt: skip
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.fail("playwright is missing: install the dev tools (pip install -e '.[dev]')")
-    with sync_playwright() as pw:
-        chromium = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS, headless=True)
-        yield chromium
-        chromium.close()
 
 
 @dataclass

@@ -43,6 +43,18 @@ def _lines(text: str, source: str) -> list[tuple[int, list[str]]]:
     return lines
 
 
+def _job_lines(
+    lines: list[tuple[int, list[str]]], n_jobs: int, source: str
+) -> list[tuple[int, list[str]]]:
+    """The lines after the header, which must be one per job."""
+    jobs = lines[1:]
+    if len(jobs) != n_jobs:
+        raise InstanceFormatError(
+            source, [Problem("", f"header says {n_jobs} jobs but {len(jobs)} job lines follow")]
+        )
+    return jobs
+
+
 def parse_jssp(text: str, name: str = "jssp", source: str = "instance") -> DisjunctiveGraph:
     """Parse `n_jobs n_machines` then one line per job of `machine time` pairs (0-based)."""
     lines = _lines(text, source)
@@ -54,11 +66,7 @@ def parse_jssp(text: str, name: str = "jssp", source: str = "instance") -> Disju
             [Problem(f"line {head_no}", "expected 'n_jobs n_machines' (two positive integers)")],
         )
     n_jobs, n_machines = dims
-    jobs = lines[1:]
-    if len(jobs) != n_jobs:
-        raise InstanceFormatError(
-            source, [Problem("", f"header says {n_jobs} jobs but {len(jobs)} job lines follow")]
-        )
+    jobs = _job_lines(lines, n_jobs, source)
     nodes: list[Node] = []
     chains: list[list[str]] = []
     problems: list[Problem] = []
@@ -205,11 +213,7 @@ def parse_fjsp(text: str, name: str = "fjsp", source: str = "instance") -> Disju
     """
     lines = _lines(text, source)
     n_jobs, n_machines = _fjsp_header(*lines[0], source)
-    jobs = lines[1:]
-    if len(jobs) != n_jobs:
-        raise InstanceFormatError(
-            source, [Problem("", f"header says {n_jobs} jobs but {len(jobs)} job lines follow")]
-        )
+    jobs = _job_lines(lines, n_jobs, source)
     nodes: list[Node] = []
     chains: list[list[str]] = []
     problems: list[Problem] = []

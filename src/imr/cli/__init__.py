@@ -61,6 +61,9 @@ COMMANDS: dict[str, Entry] = {
         ("run",),
         "Plan, schedule, generate the program, run it in the simulator and check the result.",
     ),
+    "serve": Entry(
+        ("serve",), "Serve the web app: load a cell, check what was understood, watch it run."
+    ),
     "resume": Entry(
         ("resume",),
         "Finish a run that stopped on a fault: plan and run what remains of its goals.",

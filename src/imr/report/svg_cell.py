@@ -199,3 +199,14 @@ def short(name: str) -> str:
     if len(words) > 1 and words[-1].isdigit():
         return words[0][0].upper() + words[-1]
     return name[:3]
+
+
+def scene_svg(scene: Scene, element_id: str = "cell-svg") -> str:
+    """The cell as it starts, without a run: for pages that show a scene before planning."""
+    start = StepState(
+        0,
+        {w.id: scene.initial_location.get(w.id, "") for w in scene.workpieces},
+        {w.id: [s.value for s in w.states] for w in scene.workpieces},
+        {r.id: None for r in scene.robots},
+    )
+    return CellDrawing(scene, [start]).svg(start, element_id)

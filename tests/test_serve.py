@@ -1,0 +1,231 @@
+"""`imr serve`: the HTTP API through the framework's test client, and the page in a real
+headless Chromium (tests/conftest.py's `browser`) against a real server on 127.0.0.1:
+load the polishing example, edit a goal row, run it, see the goal reached."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import socket
+import threading
+import time
+import zipfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+from starlette.testclient import TestClient
+from typer.testing import CliRunner
+
+from imr.cli import app as cli
+from imr.serve import JobManager, create_app
+from imr.serve.app import MAX_BODY
+
+ROOT = Path(__file__).parents[1]
+
+
+@pytest.fixture(scope="module")
+def client() -> Iterator[TestClient]:
+    with TestClient(create_app(JobManager(workers=2))) as test_client:
+        yield test_client
+
+
+@pytest.fixture(scope="module")
+def polishing(client: TestClient) -> dict[str, Any]:
+    answer = client.get("/api/examples/polishing")
+    assert answer.status_code == 200
+    data: dict[str, Any] = answer.json()
+    return data
+
+
+def finished(client: TestClient, job: str) -> dict[str, Any]:
+    states = []
+    with client.stream("GET", f"/api/jobs/{job}/events") as stream:
+        for line in stream.iter_lines():
+            if line.startswith("data: "):
+                states.append(json.loads(line.removeprefix("data: ")))
+    assert states and states[-1]["state"] in ("done", "failed")
+    last: dict[str, Any] = states[-1]
+    return last | {"_seen": states}
+
+
+def test_the_page_and_its_files_are_served_and_nothing_else(client: TestClient) -> None:
+    page = client.get("/")
+    assert page.status_code == 200 and 'id="run"' in page.text
+    assert "Content-Security-Policy" in page.headers
+    assert client.get("/static/app.js").headers["content-type"].startswith("text/javascript")
+    assert client.get("/static/index.html").status_code == 404  # only the listed files
+    assert client.get("/static/..%2F..%2Fpyproject.toml").status_code == 404
+    assert client.get("/api/examples/..%2Fexamples").status_code == 404
+
+
+def test_a_scene_is_checked_and_drawn(client: TestClient, polishing: dict[str, Any]) -> None:
+    good = client.post("/api/scene", json={"scene": polishing["scene"]}).json()
+    assert good["ok"] and good["svg"].startswith("<svg") and good["processes"] == ["polish"]
+    bad_scene = {**polishing["scene"], "machines": polishing["scene"]["machines"] * 2}
+    bad = client.post("/api/scene", json={"scene": bad_scene}).json()
+    assert not bad["ok"] and any("duplicate" in p["message"] for p in bad["problems"])
+    assert all(p["path"] for p in bad["problems"])
+
+
+def test_names_from_a_scene_are_escaped_in_the_drawing(
+    client: TestClient, polishing: dict[str, Any]
+) -> None:
+    scene = json.loads(json.dumps(polishing["scene"]))
+    scene["name"] = "<script>alert(1)</script>"
+    scene["robots"][0]["id"] = "R<img src=x onerror=alert(1)>"
+    answer = client.post("/api/scene", json={"scene": scene}).json()
+    assert answer["ok"]
+    assert "<img" not in answer["svg"] and "<script" not in answer["svg"]
+    assert "&lt;img" in answer["svg"]  # the name is there, as text
+
+
+def test_bad_requests_get_one_line(client: TestClient, polishing: dict[str, Any]) -> None:
+    assert client.post("/api/scene", content=b"{nope").json()["error"].startswith("the request")
+    assert client.post("/api/scene", json=[1, 2]).status_code == 400
+    big = client.post("/api/scene", content=b" " * (MAX_BODY + 1))
+    assert big.status_code == 413 and "larger" in big.json()["error"]
+    rows = client.post("/api/jobs", json={"scene": polishing["scene"], "goals": []})
+    assert rows.status_code == 400 and "goal row" in rows.json()["error"]
+    wrong = client.post(
+        "/api/jobs",
+        json={"scene": polishing["scene"], "goals": [{"workpiece": "W9", "processes": []}]},
+    )
+    assert wrong.status_code == 400 and "W9" in wrong.json()["error"]
+    assert client.get("/api/jobs/0123456789abcdef").status_code == 404
+
+
+def test_understanding_then_a_job_with_an_edited_row(
+    client: TestClient, polishing: dict[str, Any]
+) -> None:
+    scene = polishing["scene"]
+    understood = client.post(
+        "/api/understand", json={"scene": scene, "instruction": polishing["instruction"]}
+    ).json()
+    assert understood["ok"] and [g["workpiece"] for g in understood["goals"]] == ["W1", "W2", "W3"]
+    rows = understood["goals"]
+    rows[2] = {**rows[2], "processes": [], "destination": None, "stays": True}  # W3 stays
+    job = client.post("/api/jobs", json={"scene": scene, "goals": rows, "solver": "cpsat"})
+    assert job.status_code == 202
+    state = finished(client, job.json()["job"])
+    assert state["state"] == "done", state["error"]
+    assert state["summary"]["ok"] and all("W3" not in g for g in state["summary"]["goal"])
+    assert any(s["stages"]["plan"] == "running" for s in state["_seen"])  # progress pushed
+    report = client.get(state["report"])
+    assert report.status_code == 200 and "imr run report" in report.text
+    archive = zipfile.ZipFile(io.BytesIO(client.get(state["download"]).content))
+    assert any(name.endswith("/plan.json") for name in archive.namelist())
+
+
+def test_a_refused_instruction_says_why_in_one_line(
+    client: TestClient, polishing: dict[str, Any]
+) -> None:
+    answer = client.post(
+        "/api/understand", json={"scene": polishing["scene"], "instruction": "frobnicate W1"}
+    ).json()
+    assert not answer["ok"] and "\n" not in answer["error"] and answer["error"]
+
+
+def test_several_jobs_run_at_once(client: TestClient, polishing: dict[str, Any]) -> None:
+    rows = client.post(
+        "/api/understand",
+        json={"scene": polishing["scene"], "instruction": polishing["instruction"]},
+    ).json()["goals"]
+    jobs = [
+        client.post("/api/jobs", json={"scene": polishing["scene"], "goals": rows}).json()["job"]
+        for _ in range(3)
+    ]
+    assert len(set(jobs)) == 3
+    assert all(finished(client, job)["state"] == "done" for job in jobs)
+
+
+def test_serve_refuses_a_remote_address_unless_asked() -> None:
+    answer = CliRunner().invoke(cli, ["serve", "--host", "0.0.0.0"])
+    assert answer.exit_code == 1 and "--allow-remote" in answer.output
+
+
+# -- the page in a real browser ------------------------------------------------------------
+
+# The README's screenshot: taken by the browser test below. Refresh it with
+# `IMR_REFRESH_SCREENSHOT=1 .venv/bin/pytest tests/test_serve.py -k page_runs`; otherwise
+# the test writes its screenshot to a temporary directory and checks that one.
+SCREENSHOT = ROOT / "docs" / "serve.png"
+
+
+@pytest.fixture(scope="module")
+def server() -> Iterator[str]:
+    """The app under uvicorn on a free port of 127.0.0.1, in a thread."""
+    import uvicorn
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    config = uvicorn.Config(create_app(JobManager(workers=2)), host="127.0.0.1", port=port,
+                            log_level="warning", lifespan="on")  # fmt: skip
+    running = uvicorn.Server(config)
+    thread = threading.Thread(target=running.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 20
+    while not running.started:
+        assert time.monotonic() < deadline, "the server did not start"
+        time.sleep(0.05)
+    yield f"http://127.0.0.1:{port}"
+    running.should_exit = True
+    thread.join(timeout=10)
+
+
+def test_the_page_runs_the_polishing_example_with_an_edited_goal_row(
+    browser: Any, server: str, tmp_path: Path
+) -> None:
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    errors: list[str] = []
+    elsewhere: list[str] = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("request", lambda r: None if r.url.startswith(server) else elsewhere.append(r.url))
+    page.on("response", lambda r: errors.append(f"{r.status} {r.url}") if r.status >= 400 else None)
+    page.goto(server + "/")
+    page.wait_for_selector("#example-select option[value='polishing']", state="attached")
+    page.select_option("#example-select", "polishing")
+    page.click("#load-example")
+    page.wait_for_selector("#cell svg")
+    assert "polish" in page.input_value("#instruction").lower()
+    page.click("#understand")
+    page.wait_for_selector(".goal-row[data-workpiece='W3']")
+    assert page.locator(".goal-row").count() == 3
+    row = page.locator(".goal-row[data-workpiece='W3']")
+    row.locator(".process[data-process='polish']").uncheck()
+    row.locator(".destination").select_option("")
+    row.locator(".stays").check()  # W3 now stays on the pallet
+    page.click("#run")
+    page.wait_for_function(
+        "() => /goal reached|error|failed/.test(document.querySelector('#outcome').textContent"
+        " + document.querySelector('#run-error').textContent)",
+        timeout=90_000,
+    )
+    outcome = page.text_content("#outcome") or ""
+    assert "goal reached 4/4" in outcome, (outcome, page.text_content("#run-error"))
+    assert page.locator("#stages li.done").count() == 6
+    assert page.get_attribute("#download", "href", timeout=5_000)
+    page.wait_for_function("() => document.querySelector('#report').contentDocument"
+                           " && document.querySelector('#report').contentDocument"
+                           ".querySelector('#verdict')", timeout=30_000)  # fmt: skip
+    verdict = page.frame_locator("#report").locator("#verdict").text_content() or ""
+    assert "goal reached 4/4" in verdict
+    shot = SCREENSHOT if os.environ.get("IMR_REFRESH_SCREENSHOT") else tmp_path / "serve.png"
+    page.screenshot(path=str(shot), full_page=False)
+    assert errors == [] and elsewhere == [], (errors, elsewhere)
+    page.close()
+    _check_not_blank(shot)
+
+
+def _check_not_blank(path: Path) -> None:
+    from PIL import Image
+
+    with Image.open(path) as image:
+        colours = image.convert("RGB").getcolors(maxcolors=1 << 20) or []
+    assert len(colours) > 50, f"the screenshot {path} is (nearly) blank"
+    biggest = max(count for count, _ in colours)
+    assert biggest < 0.95 * sum(count for count, _ in colours), "one colour fills the page"
