@@ -39,10 +39,14 @@ from imr.solvers import SolverOptions, solve
 MODES = ("fixed", "flexible")
 
 
-def construct(target: int, stations: int, seed: int) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Generate the line and build G (fixed) and its unallocated copy, timing each step."""
+def construct(
+    target: int, stations: int, seed: int, timed: bool = False
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Generate the line and build G (fixed) and its unallocated copy, timing each step.
+    `timed`: the line has positions, carrier speeds and station times, so every duration
+    is in seconds (transports 5-8 s, processes 20-90 s) instead of 1-3 steps."""
     t0 = time.perf_counter()
-    scene, plan = line_with_operations(target, stations, seed=seed)
+    scene, plan = line_with_operations(target, stations, seed=seed, timed=timed)
     t1 = time.perf_counter()
     fixed = build_graph(scene, plan)
     t2 = time.perf_counter()
@@ -176,7 +180,8 @@ def markdown(data: dict[str, Any]) -> str:
     return (
         "\n\n".join(
             [
-                "# Scale benchmark: generated production lines",
+                "# Scale benchmark: generated production lines"
+                + (" timed in seconds" if settings.get("timed") else ""),
                 f"CP-SAT time limit {settings['time_limit']:g} s, {settings['workers']} workers; "
                 f"FIFO time is the fastest of {settings['fifo_repeats']} runs. "
                 f"{measured_on(meta)} Gap = makespan / CP-SAT lower bound - 1. Build = "
@@ -213,6 +218,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="target operations and stations per size",
     )
     p.add_argument("--fifo-repeats", type=int, default=5, help="FIFO runs, fastest kept")
+    p.add_argument("--timed", action="store_true", help="durations in seconds from the layout")
     p.add_argument("--out", type=Path, default=RESULTS / "scale.json", help="JSON output")
     return p.parse_args(argv)
 
@@ -224,7 +230,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = []
     for target, stations in args.sizes:
         for seed in range(args.seeds):
-            info, graphs = construct(target, stations, seed)
+            info, graphs = construct(target, stations, seed, args.timed)
             for mode in MODES:
                 run = run_mode(graphs[mode], options, args.fifo_repeats)
                 progress(info, mode, run)

@@ -144,6 +144,27 @@ def _capacity(graph: DisjunctiveGraph, schedule: Schedule) -> Iterable[str]:
                 break
 
 
+def _zones(graph: DisjunctiveGraph, schedule: Schedule) -> Iterable[str]:
+    """At most one robot in an interference zone at a time: an operation is in every zone
+    that holds its machine, or either end of its transport, for its whole duration."""
+    for zone, machines in graph.resources.zones.items():
+        inside = [
+            schedule.by_op[n.id]
+            for n in graph.nodes
+            if n.id in schedule.by_op and (n.machine_1 in machines or n.machine_2 in machines)
+        ]
+        ordered = sorted(inside, key=lambda s: (s.start, s.end))
+        for i, a in enumerate(ordered):
+            for b in ordered[i + 1 :]:
+                if b.start >= a.end:
+                    break
+                if a.robot != b.robot:
+                    yield (
+                        f"zone {zone}: {a.robot} ({a.op} [{a.start},{a.end})) and {b.robot} "
+                        f"({b.op} [{b.start},{b.end})) are in it at once"
+                    )
+
+
 def check_schedule(graph: DisjunctiveGraph, schedule: Schedule) -> list[str]:
     """Every violated constraint, as a sentence; empty means the schedule is feasible."""
     problems = list(_coverage(graph, schedule))
@@ -151,4 +172,5 @@ def check_schedule(graph: DisjunctiveGraph, schedule: Schedule) -> list[str]:
     problems += _precedence(graph, schedule)
     problems += _exclusivity(graph, schedule)
     problems += _capacity(graph, schedule)
+    problems += _zones(graph, schedule)
     return problems

@@ -33,6 +33,7 @@ class LineSpec:
     max_duration: int = 3
     max_capacity: int = 2
     seed: int = 0
+    timed: bool = False  # positions, speeds and process times: durations in seconds
 
 
 def _machines(spec: LineSpec, rng: random.Random) -> list[Machine]:
@@ -51,10 +52,37 @@ def _machines(spec: LineSpec, rng: random.Random) -> list[Machine]:
         for k in range(spec.stations)
     ]
     conveyor = Machine(id="Conveyor", kind=MachineKind.CONVEYOR_BELT)
-    return [pallet, *stations, conveyor]
+    line = [pallet, *stations, conveyor]
+    if not spec.timed:
+        return line
+    timing = random.Random(spec.seed + 1_000_003)  # apart, so untimed lines stay as they were
+    return [
+        m.model_copy(
+            update={
+                "position": (1.5 * i, 0.0),
+                "process_times": {op: float(timing.randint(20, 90)) for op in m.operations[1:]},
+            }
+        )
+        for i, m in enumerate(line)
+    ]
 
 
 def _robots(spec: LineSpec, line: list[Machine]) -> list[Robot]:
+    robots = _untimed_robots(spec, line)
+    if not spec.timed:
+        return robots
+    timing = random.Random(spec.seed + 2_000_003)
+    return [
+        r.model_copy(
+            update={"speed": round(timing.uniform(0.5, 1.5), 2), "handling_time": 2.0}
+        )
+        if r.id.startswith("Carrier")
+        else r
+        for r in robots
+    ]
+
+
+def _untimed_robots(spec: LineSpec, line: list[Machine]) -> list[Robot]:
     robots = []
     for k in range(spec.stations):
         for r in range(spec.robots_per_station):
@@ -120,7 +148,7 @@ def generate_line(spec: LineSpec) -> tuple[Scene, TaskPlan]:
                         type=_STATIONS[(stop - 1) % 3][1],
                         workpiece=wid,
                         machine_1=line[stop].id,
-                        duration=rng.randint(1, spec.max_duration),
+                        **_duration(spec, rng.randint(1, spec.max_duration)),
                     )
                 )
             operations += ops
@@ -134,8 +162,13 @@ def generate_line(spec: LineSpec) -> tuple[Scene, TaskPlan]:
     return scene, TaskPlan(operations=operations, allocations=allocations, precedence=precedence)
 
 
+def _duration(spec: LineSpec, steps: int) -> dict[str, int]:
+    """A process's duration in steps; a timed line leaves it to the station's times."""
+    return {} if spec.timed else {"duration": steps}
+
+
 def line_with_operations(
-    target: int, stations: int, robots_per_station: int = 1, seed: int = 0
+    target: int, stations: int, robots_per_station: int = 1, seed: int = 0, timed: bool = False
 ) -> tuple[Scene, TaskPlan]:
     """A line with about `target` operations, adding workpieces until it has them."""
     # Each workpiece has about 2 * (2/3 * stations) + 1 operations on average.
@@ -147,5 +180,6 @@ def line_with_operations(
             stations=stations,
             robots_per_station=robots_per_station,
             seed=seed,
+            timed=timed,
         )
     )

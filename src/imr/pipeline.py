@@ -123,6 +123,10 @@ class RunResult:
             "generator": self.options.generator,
             "operations": len(self.planned.plan.operations) if self.planned else 0,
             "makespan": self.solved.makespan if self.solved else None,
+            "time_unit": self.graph.time_unit if self.graph else "step",
+            "cycle_time_s": self.solved.makespan
+            if self.solved and self.graph and self.graph.time_unit == "s"
+            else None,
             "schedule_status": self.solved.status.value if self.solved else None,
             "schedule_note": self.schedule_note,
             "executable": bool(self.execution and self.execution.executable),

@@ -78,7 +78,10 @@ def _outcome(result: RunResult) -> None:
             out.print(f"  note: {note}")
     if result.solved is not None and result.solved.schedule is not None:
         how = f"{s['schedule_status']}, {result.options.solver}"
-        out.print(f"schedule: makespan {s['makespan']} steps ({how})")
+        if s.get("cycle_time_s") is not None:
+            out.print(f"schedule: cycle time {s['cycle_time_s']} s ({how})")
+        else:
+            out.print(f"schedule: makespan {s['makespan']} steps ({how})")
         if result.schedule_note:
             out.print(f"  note: {result.schedule_note}", markup=False)
     if result.execution is not None:

@@ -97,7 +97,7 @@ def schedule(
         return
     out.print(schedule_view(f, out.size.width or 80, wide))
     out.print(operations_table(f))
-    out.print(summary_line(result))
+    out.print(summary_line(result, graph.time_unit))
     if gantt is not None:
         out.print(f"Gantt chart written to {gantt}")
 

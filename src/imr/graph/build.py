@@ -23,28 +23,48 @@ from imr.graph.model import (
     Node,
     Resources,
     Stay,
+    touched_zones,
 )
 from imr.plan.capability import capable_robots
 from imr.plan.models import TaskPlan
 from imr.scene.models import Scene
+from imr.timing import durations
 
 
 def nodes(scene: Scene, plan: TaskPlan) -> tuple[Node, ...]:
+    """The vertices, with durations from the scene when it is timed (`imr.timing`) and
+    the plan does not give its own."""
     robot_of = plan.robot_of
-    return tuple(
-        Node(
-            id=op.id,
-            index=i,
-            type=op.type.value,
-            workpiece=op.workpiece,
-            duration=op.duration,
-            machine_1=op.machine_1,
-            machine_2=op.machine_2,
-            robot=robot_of.get(op.id),
-            candidates=tuple(capable_robots(scene, op)),
+    found = []
+    for i, op in enumerate(plan.operations):
+        candidates = tuple(capable_robots(scene, op))
+        duration, own = op.duration, tuple[tuple[str, int], ...]()
+        if scene.timed and "duration" not in op.model_fields_set:
+            duration, own = durations(scene, op, candidates)
+        found.append(
+            Node(
+                id=op.id,
+                index=i,
+                type=op.type.value,
+                workpiece=op.workpiece,
+                duration=duration,
+                machine_1=op.machine_1,
+                machine_2=op.machine_2,
+                robot=robot_of.get(op.id),
+                candidates=candidates,
+                durations=own,
+            )
         )
-        for i, op in enumerate(plan.operations)
-    )
+    return tuple(found)
+
+
+def zone_edges(all_nodes: Iterable[Node], zones: Mapping[str, frozenset[str]]) -> tuple[Arc, ...]:
+    """D_Z: between every two operations that reach into the same interference zone."""
+    by_zone: dict[str, list[Node]] = defaultdict(list)
+    for n in all_nodes:
+        for zone in touched_zones(n, zones):
+            by_zone[zone].append(n)
+    return _pairwise_by(by_zone, ArcKind.ZONE)
 
 
 def conjunctive_arcs(chains: Iterable[Sequence[str]]) -> tuple[Arc, ...]:
@@ -140,6 +160,7 @@ def build_graph(scene: Scene, plan: TaskPlan) -> DisjunctiveGraph:
         exclusive_machines=frozenset(m.id for m in scene.machines if m.exclusive),
         capacity={m.id: m.capacity for m in scene.machines if m.capacity is not None},
         initial_location=dict(scene.initial_location),
+        zones={z.id: frozenset(z.machines) for z in scene.zones},
     )
     return DisjunctiveGraph(
         nodes=vertices,
@@ -149,6 +170,8 @@ def build_graph(scene: Scene, plan: TaskPlan) -> DisjunctiveGraph:
         resources=resources,
         stays=stays(chains, by_id, resources.initial_location),
         name=scene.name,
+        zone_edges=zone_edges(vertices, resources.zones),
+        time_unit="s" if scene.timed else "step",
     )
 
 

@@ -9,7 +9,7 @@ from collections.abc import Iterable
 from dataclasses import asdict
 from typing import Any
 
-from imr.graph.model import SOURCE, TERMINAL, Arc, ArcKind, DisjunctiveGraph
+from imr.graph.model import SOURCE, TERMINAL, Arc, ArcKind, DisjunctiveGraph, Node
 from imr.graph.schedule_graph import ScheduleGraph
 
 _STYLE = {
@@ -17,7 +17,16 @@ _STYLE = {
     ArcKind.MACHINE: 'color="#e65100", style=dotted',
     ArcKind.ROBOT: 'color="#1565c0", style=dotted',
     ArcKind.CAPACITY: 'color="#6a1b9a", style=dashed',
+    ArcKind.ZONE: 'color="#c62828", style=dotted',
 }
+
+
+def _vertex(node: Node) -> dict[str, Any]:
+    data = asdict(node) | {"candidates": list(node.candidates)}
+    durations = data.pop("durations")
+    if durations:  # per-robot durations, where they differ
+        data["durations"] = dict(durations)
+    return data
 
 
 def _arc_json(arc: Arc) -> dict[str, Any]:
@@ -30,13 +39,18 @@ def graph_to_json(graph: DisjunctiveGraph, f: ScheduleGraph | None = None) -> di
         "name": graph.name,
         "source": SOURCE,
         "terminal": TERMINAL,
-        "vertices": [asdict(n) | {"candidates": list(n.candidates)} for n in graph.nodes],
+        "vertices": [_vertex(n) for n in graph.nodes],
         "conjunctive": [_arc_json(a) for a in graph.conjunctive],
         "machine_disjunctive": [_arc_json(a) for a in graph.machine_edges],
         "robot_disjunctive": [_arc_json(a) for a in graph.robot_edges],
         "capacity": dict(graph.resources.capacity),
         "exclusive_machines": sorted(graph.resources.exclusive_machines),
     }
+    if graph.zone_edges or graph.resources.zones:  # only where the scene has zones
+        doc["zone_disjunctive"] = [_arc_json(a) for a in graph.zone_edges]
+        doc["zones"] = {z: sorted(m) for z, m in graph.resources.zones.items()}
+    if graph.time_unit != "step":
+        doc["time_unit"] = graph.time_unit
     if f is not None:
         doc["schedule_graph"] = [_arc_json(a) for a in f.arcs]
         doc["schedule"] = f.schedule.to_json()
@@ -72,7 +86,7 @@ def _dot_lines(graph: DisjunctiveGraph, arcs: Iterable[Arc], directed: bool) -> 
 
 def graph_to_dot(graph: DisjunctiveGraph) -> str:
     """G: disjunctive edges undirected."""
-    arcs = (*graph.conjunctive, *graph.machine_edges, *graph.robot_edges)
+    arcs = (*graph.conjunctive, *graph.machine_edges, *graph.robot_edges, *graph.zone_edges)
     return "\n".join(_dot_lines(graph, arcs, directed=False)) + "\n"
 
 

@@ -24,6 +24,7 @@ class ArcKind(StrEnum):
     MACHINE = "machine"
     ROBOT = "robot"
     CAPACITY = "capacity"
+    ZONE = "zone"
 
 
 @dataclass(frozen=True)
@@ -93,6 +94,7 @@ class Resources:
     exclusive_machines: frozenset[str] = frozenset()
     capacity: Mapping[str, int] = field(default_factory=dict)  # finite capacities only
     initial_location: Mapping[str, str] = field(default_factory=dict)
+    zones: Mapping[str, frozenset[str]] = field(default_factory=dict)  # zone -> its machines
 
 
 @dataclass(frozen=True)
@@ -108,6 +110,11 @@ class DisjunctiveGraph:
     resources: Resources
     stays: tuple[Stay, ...] = ()
     name: str = ""
+    zone_edges: tuple[Arc, ...] = ()  # D_Z: operations that reach into one zone
+    time_unit: str = "step"  # "s" when the scene gives times (imr.timing)
+
+    def zones_of(self, node: Node) -> tuple[str, ...]:
+        return touched_zones(node, self.resources.zones)
 
     @cached_property
     def by_id(self) -> dict[str, Node]:
@@ -143,3 +150,10 @@ class DisjunctiveGraph:
         """Every operation one after another, each at its longest: a horizon no schedule
         needs to pass."""
         return sum(max([n.duration, *(d for _, d in n.durations)]) for n in self.nodes)
+
+
+def touched_zones(node: Node, zones: Mapping[str, frozenset[str]]) -> tuple[str, ...]:
+    """The interference zones an operation reaches into: those of its machine, and for a
+    transport those of both its ends (held for its whole duration)."""
+    machines = {node.machine_1, node.machine_2} - {None}
+    return tuple(z for z, members in zones.items() if machines & members)

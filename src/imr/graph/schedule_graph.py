@@ -64,7 +64,7 @@ class ScheduleGraph:
 
 def _oriented(graph: DisjunctiveGraph, schedule: Schedule) -> Iterable[Arc]:
     slots = schedule.by_op
-    for edge in (*graph.machine_edges, *graph.robot_edges):
+    for edge in (*graph.machine_edges, *graph.robot_edges, *graph.zone_edges):
         a, b = slots[edge.tail], slots[edge.head]
         first, second = (edge.tail, edge.head) if a.start <= b.start else (edge.head, edge.tail)
         yield Arc(first, second, edge.kind, edge.resource)
@@ -133,4 +133,6 @@ def _sequences(graph: DisjunctiveGraph) -> Iterable[list[str]]:
             groups.setdefault(("robot", n.robot), []).append(n.id)
         if n.processing_machine in exclusive:
             groups.setdefault(("machine", n.machine_1), []).append(n.id)
+        for zone in graph.zones_of(n):
+            groups.setdefault(("zone", zone), []).append(n.id)
     return groups.values()

@@ -51,7 +51,7 @@ def write_gantt(
             ax.text((slot.start + slot.end) / 2, y, slot.op, ha="center", va="center", fontsize=8)
     ax.set_yticks(range(len(names)), labels=names)
     ax.invert_yaxis()
-    ax.set_xlabel("step")
+    ax.set_xlabel("seconds" if graph.time_unit == "s" else "step")
     ax.set_xlim(0, max(schedule.makespan, 1))
     ax.set_title(title or f"{graph.name or 'schedule'}: makespan {schedule.makespan}")
     ax.grid(axis="x", linestyle=":", alpha=0.6)

@@ -29,6 +29,13 @@ KIND_WORDS = {
 }
 
 
+def span_words(summary: dict[str, Any]) -> str:
+    """The makespan in the run's unit: steps, or in a timed cell the cycle time in seconds."""
+    if summary.get("time_unit") == "s":
+        return f"cycle time {summary.get('makespan')} s"
+    return f"makespan {summary.get('makespan')} steps"
+
+
 def first_error(files: RunFiles) -> str | None:
     """The first thing that went wrong, in plain words (None when nothing did)."""
     s = files.summary
@@ -66,10 +73,7 @@ def banner(files: RunFiles) -> str:
     s = files.summary
     goal, reached = s.get("goal") or [], s.get("reached") or []
     if succeeded(files):
-        text = (
-            f"✔ Executable; goal reached {len(reached)}/{len(goal)}; "
-            f"makespan {s.get('makespan')} steps"
-        )
+        text = f"✔ Executable; goal reached {len(reached)}/{len(goal)}; {span_words(s)}"
     elif s:
         text = "✘ " + (first_error(files) or "The run did not succeed.")
     else:
@@ -92,7 +96,7 @@ def outcome_section(files: RunFiles) -> str:
         ("first error", first_error(files) or "none"),
         (
             "makespan",
-            f"{s.get('makespan')} steps ({s.get('schedule_status')})"
+            f"{span_words(s)} ({s.get('schedule_status')})"
             if s.get("makespan") is not None
             else "no schedule",
         ),

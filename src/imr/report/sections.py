@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from imr.report.htmlkit import esc, facts, missing, section, table
 from imr.report.load import RunFiles
-from imr.report.outcome import first_error
+from imr.report.outcome import first_error, span_words
 from imr.report.svg_cell import CellDrawing
 from imr.report.svg_graphs import gantt_svg, graph_svg, legend
 from imr.schedules import FINISH, WAIT
@@ -173,7 +173,7 @@ def schedule_section(files: RunFiles) -> str:
         return section("schedule", "Schedule", missing("No schedule.json: no schedule was found."))
     bound = sched.get("lower_bound")
     line = (
-        f"Makespan {sched.get('makespan')} steps ({sched.get('status')}"
+        f"{span_words(files.summary).capitalize()} ({sched.get('status')}"
         f"{'' if bound is None else f', lower bound {bound}'}) by the {sched.get('solver')} "
         f"solver in {float(sched.get('wall_time') or 0):.3f} s."
     )

@@ -103,6 +103,7 @@ class CellDrawing:
             f'height="{f.height:.0f}" role="img" aria-label="cell layout">'
         ]
         parts += [self._reach(r.id, r.workspace) for r in self.scene.robots]
+        parts += [self._zone(z.id, z.machines) for z in self.scene.zones]
         parts.append('<g class="activity"></g>')
         parts += [self._machine(m.id, m.kind.value) for m in self.scene.machines]
         parts += [self._robot(r.id) for r in self.scene.robots]
@@ -138,6 +139,26 @@ class CellDrawing:
                 f'stroke="{c}" stroke-width="2" stroke-dasharray="6 4"/>'
             )
         return "".join(out) + "</g>"
+
+    def _zone(self, zid: str, machines: list[str]) -> str:
+        """An interference zone: a dashed red frame around its machines, named above."""
+        boxes = [(self.machine_px(m), self.box[m]) for m in machines if m in self.layout.machines]
+        if not boxes:
+            return ""
+        pad = 12
+        left = min(x - w / 2 for (x, _), (w, _) in boxes) - pad
+        right = max(x + w / 2 for (x, _), (w, _) in boxes) + pad
+        top = min(y - h / 2 for (_, y), (_, h) in boxes) - pad - 6
+        bottom = max(y + h / 2 for (_, y), (_, h) in boxes) + pad + 10
+        return (
+            f'<g class="zone" data-zone="{esc(zid)}"><title>interference zone {esc(zid)}: '
+            f"one robot at a time in {esc(', '.join(machines))}</title>"
+            f'<rect x="{left:.1f}" y="{top:.1f}" width="{right - left:.1f}" '
+            f'height="{bottom - top:.1f}" rx="10" fill="#e53935" fill-opacity="0.06" '
+            'stroke="#e53935" stroke-width="2" stroke-dasharray="8 5"/>'
+            f'<text x="{(left + right) / 2:.1f}" y="{top - 4:.1f}" class="z-label" '
+            f'fill="#c62828" text-anchor="middle" font-size="11">zone: {esc(zid)}</text></g>'
+        )
 
     def _machine(self, mid: str, kind: str) -> str:
         (x, y), (w, h) = self.machine_px(mid), self.box[mid]

@@ -65,6 +65,8 @@ def step_table_width(f: ScheduleGraph) -> int:
 def schedule_view(f: ScheduleGraph, width: int, wide: bool = False) -> Table:
     """The step table when it fits `width` columns (or `wide`: all of it, at its own width,
     for a pipe or a scrolling terminal); otherwise the per-robot table, which always fits."""
+    if f.graph.time_unit == "s" and not wide:  # a column per second would say nothing
+        return robot_operations_table(f)
     needed = step_table_width(f)
     if needed <= width or wide:
         table = timeline_table(f, max_steps=None)
@@ -79,16 +81,28 @@ def robot_operations_table(f: ScheduleGraph) -> Table:
     numbered from 1 like the step table's columns; "O1@1" for one step), and how busy it
     is. An item has no space in it, so wrapping never parts an operation from its steps."""
     makespan = f.schedule.makespan
-    table = Table(title="Execution by robot (operation@step or @first-last step)")
+    seconds = f.graph.time_unit == "s"
+    title = (
+        "Execution by robot (operation@start-end, in seconds)"
+        if seconds
+        else "Execution by robot (operation@step or @first-last step)"
+    )
+    table = Table(title=title)
     table.add_column("robot", style="bold", overflow="fold")
     table.add_column("operations", overflow="fold")
     table.add_column("busy", justify="right", overflow="fold")
     for robot, slots in _slots_by_robot(f).items():
         busy = sum(s.end - s.start for s in slots)
         share = f"{100 * busy // makespan}%" if makespan else "-"
-        items = ", ".join(f"[cyan]{s.op}[/]@{_steps(s)}" for s in slots)
+        when = _seconds if seconds else _steps
+        items = ", ".join(f"[cyan]{s.op}[/]@{when(s)}" for s in slots)
         table.add_row(robot, items, f"{busy}/{makespan} {share}")
     return table
+
+
+def _seconds(slot: Slot) -> str:
+    """The slot from its start to its end, in seconds from 0: "12-30"."""
+    return f"{slot.start}-{slot.end}"
 
 
 def _steps(slot: Slot) -> str:
@@ -133,9 +147,8 @@ def operations_table(f: ScheduleGraph) -> Table:
     return table
 
 
-def summary_line(result: SolveResult) -> str:
+def summary_line(result: SolveResult, unit: str = "step") -> str:
+    """The result in one line; in a timed cell (`unit` "s") the makespan is the cycle time."""
     bound = "" if result.lower_bound is None else f", lower bound {result.lower_bound}"
-    return (
-        f"makespan {result.makespan} steps ({result.status.value}{bound}) "
-        f"by {result.solver} in {result.wall_time:.3f} s"
-    )
+    span = f"cycle time {result.makespan} s" if unit == "s" else f"makespan {result.makespan} steps"
+    return f"{span} ({result.status.value}{bound}) by {result.solver} in {result.wall_time:.3f} s"

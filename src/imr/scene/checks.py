@@ -116,6 +116,39 @@ def _taught_paths(scene: Scene) -> Iterable[Problem]:
                 )
 
 
+def _timing(scene: Scene) -> Iterable[Problem]:
+    """Times need what they are computed from: a moving robot needs the positions of the
+    machines it serves, and a process time belongs to a process the machine hosts."""
+    for i, r in enumerate(scene.robots):
+        if r.speed is None:
+            continue
+        for machine in r.workspace:
+            m = scene.machines_by_id.get(machine)
+            if m is not None and m.position is None:
+                yield Problem(
+                    f"robots[{i}].speed",
+                    f"transport times need positions: machine {machine!r} has no 'position'",
+                )
+    for i, m in enumerate(scene.machines):
+        tables = [("process_times", m.process_times)]
+        tables += [(f"process_times_by_type.{t}", v) for t, v in m.process_times_by_type.items()]
+        for where, times in tables:
+            for op, seconds in times.items():
+                if not m.hosts(op):
+                    yield Problem(f"machines[{i}].{where}.{op.value}",
+                                  f"{m.id!r} does not host {op.value}")  # fmt: skip
+                elif seconds <= 0:
+                    yield Problem(f"machines[{i}].{where}.{op.value}", "a time must be > 0")
+
+
+def _zones(scene: Scene) -> Iterable[Problem]:
+    yield from _duplicates("zones", [z.id for z in scene.zones])
+    for i, z in enumerate(scene.zones):
+        for j, machine in enumerate(z.machines):
+            if machine not in scene.machines_by_id:
+                yield Problem(f"zones[{i}].machines[{j}]", f"unknown machine {machine!r}")
+
+
 def check_scene(scene: Scene) -> list[Problem]:
     """Every referential problem of `scene`, in document order within each check."""
     problems: list[Problem] = []
@@ -128,4 +161,6 @@ def check_scene(scene: Scene) -> list[Problem]:
     problems += _capacities(scene)
     problems += _assembly_references(scene)
     problems += _taught_paths(scene)
+    problems += _timing(scene)
+    problems += _zones(scene)
     return problems

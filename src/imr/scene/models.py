@@ -59,6 +59,18 @@ class Robot(Strict):
         default_factory=list, description="Ids of the machines inside the robot's reach."
     )
     position: Position | None = Field(default=None, description="Optional layout position.")
+    speed: float | None = Field(
+        default=None,
+        gt=0,
+        description="Travel speed in layout units (metres) per second. With it, a transport "
+        "lasts handling time + distance between the machines' positions / speed + handling "
+        "time, in seconds.",
+    )
+    handling_time: float = Field(
+        default=0.0,
+        ge=0,
+        description="Seconds to pick a part, and again to place it (camera, approach, grasp).",
+    )
 
     def carries(self, device: Device) -> bool:
         return device in self.devices
@@ -105,6 +117,15 @@ class Machine(Strict):
     points: dict[Id, Point] = Field(
         default_factory=dict, description="Named points (photo point, place point, ...)."
     )
+    process_times: dict[OperationType, float] = Field(
+        default_factory=dict,
+        description='Seconds each process takes on this machine, e.g. {"polish": 90}.',
+    )
+    process_times_by_type: dict[str, dict[OperationType, float]] = Field(
+        default_factory=dict,
+        description="Seconds per process for one workpiece type (its 'type'), overriding "
+        'process_times: {"housing": {"polish": 120}}.',
+    )
     position: Position | None = Field(default=None, description="Optional layout position.")
 
     @model_validator(mode="before")
@@ -140,6 +161,15 @@ class Workpiece(Strict):
     )
 
 
+class Zone(Strict):
+    """An interference zone: the access area of one or more machines, entered by one robot
+    at a time (the cell's interlocks). An operation that reaches into a machine of the
+    zone holds the zone for its whole duration (a transport: both its ends' zones)."""
+
+    id: Id
+    machines: list[Id] = Field(min_length=1, description="Machines whose access area it is.")
+
+
 class Scene(Strict):
     """An industrial cell: robots R, machines M and workpieces W."""
 
@@ -148,6 +178,17 @@ class Scene(Strict):
     robots: list[Robot] = Field(min_length=1)
     machines: list[Machine] = Field(min_length=1)
     workpieces: list[Workpiece] = Field(default_factory=list)
+    zones: list[Zone] = Field(
+        default_factory=list,
+        description="Interference zones: regions that at most one robot occupies at a time.",
+    )
+
+    @property
+    def timed(self) -> bool:
+        """The scene gives times (process times or robot speeds): schedules are in seconds."""
+        return any(m.process_times or m.process_times_by_type for m in self.machines) or any(
+            r.speed is not None for r in self.robots
+        )
 
     @cached_property
     def robots_by_id(self) -> dict[str, Robot]:

@@ -131,7 +131,8 @@ def tails(graph: DisjunctiveGraph) -> dict[str, int]:
 def _unary_resources(
     graph: DisjunctiveGraph, heads: dict[str, int], tails: dict[str, int]
 ) -> Iterable[list[Job]]:
-    """Fixed robots, exclusive machines and machines of capacity 1, as job lists."""
+    """Fixed robots, exclusive machines, interference zones and one-place machines, as
+    job lists."""
     groups: dict[tuple[str, str], list[Job]] = defaultdict(list)
     exclusive = graph.resources.exclusive_machines
     for n in graph.nodes:
@@ -140,6 +141,8 @@ def _unary_resources(
             groups["robot", n.robot].append(job)
         if n.processing_machine in exclusive:
             groups["machine", n.machine_1].append(job)
+        for zone in graph.zones_of(n):
+            groups["zone", zone].append(job)
     yield from groups.values()
     for jobs, capacity in _stays(graph, heads, tails):
         if capacity == 1:

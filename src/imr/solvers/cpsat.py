@@ -65,6 +65,7 @@ class _Model:
         self._operations()
         self._precedence()
         self._machines()
+        self._zones()
         self._capacity()
         self.model.add_max_equality(self.makespan, list(self.end.values()))
         self.model.minimize(self.makespan)
@@ -114,6 +115,15 @@ class _Model:
             if n.processing_machine in exclusive:
                 by_machine[n.machine_1].append(self.interval[n.id])
         for intervals in by_machine.values():
+            self.model.add_no_overlap(intervals)
+
+    def _zones(self) -> None:
+        """One robot at a time in each interference zone."""
+        by_zone: dict[str, list[cp_model.IntervalVar]] = defaultdict(list)
+        for n in self.graph.nodes:
+            for zone in self.graph.zones_of(n):
+                by_zone[zone].append(self.interval[n.id])
+        for intervals in by_zone.values():
             self.model.add_no_overlap(intervals)
 
     def _capacity(self) -> None:

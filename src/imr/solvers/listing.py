@@ -34,6 +34,7 @@ class State:
         self.robot_free: dict[str, int] = defaultdict(int)
         self.robot_work: dict[str, int] = defaultdict(int)
         self.machine_free: dict[str, int] = defaultdict(int)
+        self.zone_free: dict[str, int] = defaultdict(int)  # interference zones
         # Places on machines of finite capacity: stays entered so far, and the steps at
         # which the scheduled ones end (sorted).
         self.entered: dict[str, int] = defaultdict(int)
@@ -78,6 +79,9 @@ class State:
         exclusive = machine in self.graph.resources.exclusive_machines
         if exclusive and machine is not None and self.machine_free[machine] > t:
             return False
+        zones = self.graph.zones_of(node)
+        if any(self.zone_free[z] > t for z in zones):
+            return False
         dest = node.machine_2
         cap = self.graph.resources.capacity.get(dest) if dest is not None else None
         if dest is not None and cap is not None and self.load(dest, t) >= cap:
@@ -90,6 +94,8 @@ class State:
             self.robot_work[who] += end - t
         if exclusive and machine is not None:
             self.machine_free[machine] = end
+        for zone in zones:
+            self.zone_free[zone] = end
         for place in self.enters[node.id]:
             self.entered[place] += 1
         for place in self.leaves[node.id]:
