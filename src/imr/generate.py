@@ -73,9 +73,7 @@ def _robots(spec: LineSpec, line: list[Machine]) -> list[Robot]:
         return robots
     timing = random.Random(spec.seed + 2_000_003)
     return [
-        r.model_copy(
-            update={"speed": round(timing.uniform(0.5, 1.5), 2), "handling_time": 2.0}
-        )
+        r.model_copy(update={"speed": round(timing.uniform(0.5, 1.5), 2), "handling_time": 2.0})
         if r.id.startswith("Carrier")
         else r
         for r in robots
