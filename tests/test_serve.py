@@ -83,10 +83,26 @@ def test_names_from_a_scene_are_escaped_in_the_drawing(
 
 
 def test_bad_requests_get_one_line(client: TestClient, polishing: dict[str, Any]) -> None:
-    assert client.post("/api/scene", content=b"{nope").json()["error"].startswith("the request")
+    as_json = {"content-type": "application/json"}
+    nope = client.post("/api/scene", content=b"{nope", headers=as_json).json()
+    assert nope["error"].startswith("the request is not JSON")
+    plain = client.post(
+        "/api/scene", content=b'{"scene": {}}', headers={"content-type": "text/plain"}
+    )
+    assert plain.status_code == 415  # no simple cross-site request reaches the API
     assert client.post("/api/scene", json=[1, 2]).status_code == 400
-    big = client.post("/api/scene", content=b" " * (MAX_BODY + 1))
+    deep = client.post("/api/scene", content=b"[" * 100_000 + b"]" * 100_000, headers=as_json)
+    assert deep.status_code == 400
+    nan = client.post("/api/scene", content=b'{"scene": {"x": NaN}}', headers=as_json)
+    assert nan.status_code == 400 and "NaN" in nan.json()["error"]
+    big = client.post("/api/scene", content=b" " * (MAX_BODY + 1), headers=as_json)
     assert big.status_code == 413 and "larger" in big.json()["error"]
+    many = {**polishing["scene"], "workpieces": [{"id": f"P{i}", "type": "x"} for i in range(501)]}
+    assert client.post("/api/scene", json={"scene": many}).status_code == 413
+    long = client.post(
+        "/api/understand", json={"scene": polishing["scene"], "instruction": "x" * 5000}
+    )
+    assert long.status_code == 413
     rows = client.post("/api/jobs", json={"scene": polishing["scene"], "goals": []})
     assert rows.status_code == 400 and "goal row" in rows.json()["error"]
     wrong = client.post(
@@ -112,7 +128,11 @@ def test_understanding_then_a_job_with_an_edited_row(
     state = finished(client, job.json()["job"])
     assert state["state"] == "done", state["error"]
     assert state["summary"]["ok"] and all("W3" not in g for g in state["summary"]["goal"])
-    assert any(s["stages"]["plan"] == "running" for s in state["_seen"])  # progress pushed
+    assert set(state["stages"].values()) == {"done"}
+    # every stage's start and end was published; which of them a stream sees depends on
+    # when it connects, so the count is read from the job itself
+    job_record = client.app.state.jobs.get(state["job"])  # type: ignore[attr-defined]
+    assert job_record.version >= 2 * len(state["stages"])
     report = client.get(state["report"])
     assert report.status_code == 200 and "imr run report" in report.text
     archive = zipfile.ZipFile(io.BytesIO(client.get(state["download"]).content))
@@ -139,6 +159,35 @@ def test_several_jobs_run_at_once(client: TestClient, polishing: dict[str, Any])
     ]
     assert len(set(jobs)) == 3
     assert all(finished(client, job)["state"] == "done" for job in jobs)
+
+
+def test_only_loopback_names_reach_the_app_it_serves() -> None:
+    """`imr serve` lets only loopback Host names in (a page on a rebound DNS name cannot)."""
+    guarded = create_app(JobManager(workers=1), allowed_hosts=["127.0.0.1", "localhost"])
+    with TestClient(guarded, base_url="http://127.0.0.1:8300") as local:
+        assert local.get("/api/examples").status_code == 200
+    with TestClient(guarded, base_url="http://evil.example:8300") as rebound:
+        assert rebound.get("/api/examples").status_code == 400
+
+
+def test_a_full_backlog_is_refused_and_names_with_dollars_run(
+    polishing: dict[str, Any],
+) -> None:
+    manager = JobManager(workers=1)
+    manager.backlog = 0
+    with TestClient(create_app(manager)) as busy:
+        rows = [{"workpiece": "W1", "processes": ["polish"], "destination": "Conveyor belt"}]
+        refused = busy.post("/api/jobs", json={"scene": polishing["scene"], "goals": rows})
+        assert refused.status_code == 503 and "busy" in refused.json()["error"]
+    scene = json.loads(json.dumps(polishing["scene"]).replace('"W1"', '"W$\\\\frac{1$"'))
+    with TestClient(create_app(JobManager(workers=1))) as client:
+        rows = [
+            {"workpiece": "W$\\frac{1$", "processes": ["polish"], "destination": "Conveyor belt"}
+        ]
+        job = client.post("/api/jobs", json={"scene": scene, "goals": rows})
+        assert job.status_code == 202, job.json()
+        state = finished(client, job.json()["job"])
+        assert state["state"] == "done", state["error"]
 
 
 def test_serve_refuses_a_remote_address_unless_asked() -> None:

@@ -50,4 +50,6 @@ def serve_command(
     llm = OpenAIBackend(config) if config.configured else None
     where = f"with model {config.model}" if llm else "offline (no model: the offline planner)"
     out.print(f"imr serve: http://{host}:{port}/ {where}; Ctrl-C stops it", markup=False)
-    uvicorn.run(create_app(JobManager(jobs), llm), host=host, port=port, log_level="warning")
+    hosts = None if allow_remote else ["127.0.0.1", "localhost", "::1", "[::1]", host]
+    app = create_app(JobManager(jobs), llm, allowed_hosts=hosts)
+    uvicorn.run(app, host=host, port=port, log_level="warning")

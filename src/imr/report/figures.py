@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
@@ -26,6 +27,8 @@ from imr.report.layout import (
 from imr.report.load import RunFiles
 from imr.report.svg_cell import CellDrawing, short
 from imr.report.svg_graphs import SIDE, style_of
+
+matplotlib.rcParams["text.parse_math"] = False  # names are text: "$" is a dollar sign
 
 DPI = 150
 LINESTYLE = {"conjunctive": "-", "partner": "-.", "machine": ":", "robot": ":", "capacity": "--"}

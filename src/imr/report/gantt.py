@@ -5,20 +5,21 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from matplotlib import colormaps
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from imr.errors import UserError
 from imr.graph.model import DisjunctiveGraph
 from imr.schedules import Schedule
 
+matplotlib.rcParams["text.parse_math"] = False  # names are text: "$" is a dollar sign
+
 
 def check_format(path: str | Path) -> None:
     """Fail early, before any solving, when matplotlib cannot write this file type."""
     suffix = Path(path).suffix.lstrip(".").lower()
-    supported = sorted(plt.figure().canvas.get_supported_filetypes())
-    plt.close("all")
+    supported = sorted(FigureCanvasAgg(Figure()).get_supported_filetypes())
     if suffix not in supported:
         raise UserError(
             f"cannot write a Gantt chart as {suffix or 'a file without extension'!r} "
@@ -38,10 +39,12 @@ def write_gantt(
     rows = _row_of(graph, schedule)
     names = sorted(set(rows.values()))
     workpieces = sorted({n.workpiece for n in graph.nodes})
-    colours = plt.get_cmap("tab20")
+    colours = colormaps["tab20"]
     height = max(2.0, 0.5 * len(names) + 1.2)
     width = min(40.0, max(6.0, 0.35 * schedule.makespan + 3))
-    fig, ax = plt.subplots(figsize=(width, height))
+    fig = Figure(figsize=(width, height))  # not pyplot: the web app draws from threads
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
     for slot in schedule.slots:
         node = graph.by_id[slot.op]
         y = names.index(rows[slot.op])
@@ -58,5 +61,4 @@ def write_gantt(
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path

@@ -56,8 +56,10 @@ def data_uri(path: Path, mime: str = "image/png") -> str:
 
 
 def script_json(element_id: str, data: Any) -> str:
-    """JSON for the page's script, safe inside <script> (no '</' can close it)."""
-    text = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    """JSON for the page's script, safe inside <script>: no '<', '>' or '&' at all, so
+    neither '</script' nor '<!--' can change how the page is parsed."""
+    text = json.dumps(data, separators=(",", ":"))
+    text = text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     return f'<script type="application/json" id="{element_id}">{text}</script>'
 
 

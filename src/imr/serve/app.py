@@ -22,9 +22,12 @@ import json
 import zipfile
 from collections.abc import AsyncIterator
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 from starlette.applications import Starlette
+from starlette.middleware import Middleware
+from starlette.middleware.trustedhost import TrustedHostMiddleware
 from starlette.requests import Request
 from starlette.responses import HTMLResponse, JSONResponse, Response, StreamingResponse
 from starlette.routing import Route
@@ -42,10 +45,12 @@ from imr.serve.jobs import JobManager
 from imr.solvers import SOLVERS
 
 MAX_BODY = 2_000_000  # bytes: a scene of a few hundred machines fits many times over
+MAX_ENTITIES = 500  # robots, machines or workpieces in one scene: drawing grows with the square
+MAX_INSTRUCTION = 4_000  # characters: reading grows faster than the length
 STATIC = {"app.js": "text/javascript", "style.css": "text/css"}
 SECURITY_HEADERS = {
     "Content-Security-Policy": "default-src 'self'; img-src 'self' data:; "
-    "style-src 'self' 'unsafe-inline'; script-src 'self' 'unsafe-inline'",
+    "style-src 'self' 'unsafe-inline'; script-src 'self'; frame-ancestors 'self'",
     "X-Content-Type-Options": "nosniff",
     "Referrer-Policy": "no-referrer",
 }
@@ -66,7 +71,12 @@ def ok(data: dict[str, Any], status: int = 200) -> JSONResponse:
 
 
 async def body_json(request: Request) -> dict[str, Any]:
-    """The request's JSON object, read up to MAX_BODY bytes."""
+    """The request's JSON object, read up to MAX_BODY bytes. Only `application/json`: a
+    page on another site cannot send that without the browser asking this server first
+    (and being refused), so it cannot drive the API from a visitor's browser."""
+    kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if kind != "application/json":
+        raise BadRequest("send JSON with Content-Type: application/json", 415)
     declared = request.headers.get("content-length")
     if declared is not None and declared.isdigit() and int(declared) > MAX_BODY:
         raise BadRequest(f"the request is larger than {MAX_BODY} bytes", 413)
@@ -77,27 +87,42 @@ async def body_json(request: Request) -> dict[str, Any]:
             raise BadRequest(f"the request is larger than {MAX_BODY} bytes", 413)
         chunks.append(chunk)
     try:
-        data = json.loads(b"".join(chunks) or b"null")
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        data = json.loads(b"".join(chunks) or b"null", parse_constant=_no_constant)
+    except (ValueError, RecursionError) as exc:
         raise BadRequest(f"the request is not JSON: {exc}") from None
     if not isinstance(data, dict):
         raise BadRequest("the request must be a JSON object")
     return data
 
 
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
 def scene_of(data: dict[str, Any]) -> Scene:
     if "scene" not in data:
         raise BadRequest("the request has no 'scene'")
-    return parse_scene(data["scene"], "scene")
+    raw = data["scene"]
+    for section in ("robots", "machines", "workpieces"):
+        items = raw.get(section) if isinstance(raw, dict) else None
+        if isinstance(items, list) and len(items) > MAX_ENTITIES:
+            raise BadRequest(f"the scene has more than {MAX_ENTITIES} {section}", 413)
+    return parse_scene(raw, "scene")
 
 
 def static_text(name: str) -> str:
     return (resources.files("imr.serve") / "static" / name).read_text(encoding="utf-8")
 
 
-def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Starlette:
+def create_app(
+    manager: JobManager | None = None,
+    llm: LLM | None = None,
+    allowed_hosts: list[str] | None = None,
+) -> Starlette:
     """The app; `manager` runs the jobs (one is made if not given), `llm` is the model the
-    planner may ask (None: the offline paths, as everywhere)."""
+    planner may ask (None: the offline paths, as everywhere), `allowed_hosts` the names a
+    request's Host may carry (`imr serve` gives the loopback names, against DNS
+    rebinding; None: any, as for the test client)."""
     jobs = manager or JobManager()
 
     def guarded(handler: Any) -> Any:
@@ -143,7 +168,7 @@ def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Sta
 
         data = await body_json(request)
         try:
-            scene = scene_of(data)
+            scene = await asyncio.to_thread(scene_of, data)
         except InputError as exc:
             problems = [{"path": p.path, "message": p.message} for p in exc.problems]
             return ok({"ok": False, "problems": problems})
@@ -153,7 +178,7 @@ def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Sta
         return ok(
             {
                 "ok": True,
-                "svg": scene_svg(scene),
+                "svg": await asyncio.to_thread(scene_svg, scene),
                 "workpieces": [w.id for w in scene.workpieces],
                 "machines": [{"id": m.id, "kind": m.kind.value} for m in scene.machines],
                 "processes": processes,
@@ -162,10 +187,12 @@ def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Sta
 
     async def understand(request: Request) -> Response:
         data = await body_json(request)
-        scene = scene_of(data)
         instruction = str(data.get("instruction") or "").strip()
         if not instruction:
             raise BadRequest("write an instruction first")
+        if len(instruction) > MAX_INSTRUCTION:
+            raise BadRequest(f"the instruction is longer than {MAX_INSTRUCTION} characters", 413)
+        scene = await asyncio.to_thread(scene_of, data)
         planner = get_planner("auto", llm, 2)
         try:
             planned = await asyncio.to_thread(planner.plan, scene, instruction)
@@ -189,18 +216,20 @@ def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Sta
 
     async def submit(request: Request) -> Response:
         data = await body_json(request)
-        scene = scene_of(data)
+        scene = await asyncio.to_thread(scene_of, data)
         rows = data.get("goals")
         if not isinstance(rows, list) or not rows:
             raise BadRequest("give at least one goal row")
         goals = parse_goals([_goal(row, i) for i, row in enumerate(rows)], "goal rows")
         wrong = goal_problems(scene, goals)
         if wrong:  # said now, before a worker is taken
-            raise BadRequest("; ".join(f"goal row {p}" for p in wrong))
+            raise BadRequest("; ".join(str(p) for p in wrong))
         solver = str(data.get("solver") or "fifo")
         if solver not in SOLVERS:
             raise BadRequest(f"no solver {solver!r} (solvers: {', '.join(SOLVERS)})")
         job = jobs.submit(scene, goals, RunOptions(solver=solver, llm=llm))
+        if job is None:
+            raise BadRequest("the server is busy with other runs: try again in a moment", 503)
         return ok({"job": job.id}, 202)
 
     def job_of(request: Request) -> Any:
@@ -216,38 +245,46 @@ def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Sta
         job = job_of(request)
 
         async def stream() -> Any:
-            seen = -1
+            """Each change, as it happens; a heartbeat every 15 s. It waits on the event
+            loop, so open streams hold no thread."""
+            seen, quiet = -1, 0.0
             while True:
-                seen = await asyncio.to_thread(job.wait, seen, 15.0)
-                yield f"data: {json.dumps(job.to_json())}\n\n"
-                if job.finished:
-                    return
+                if job.version != seen or quiet >= 15.0:
+                    seen, quiet = job.version, 0.0
+                    state = job.to_json()
+                    yield f"data: {json.dumps(state)}\n\n"
+                    if state["state"] in ("done", "failed"):
+                        return
+                await asyncio.sleep(0.2)
+                quiet += 0.2
 
         headers = {"Cache-Control": "no-cache", **SECURITY_HEADERS}
         return StreamingResponse(stream(), media_type="text/event-stream", headers=headers)
 
     async def job_report(request: Request) -> Response:
         job = job_of(request)
-        page = job.directory / "report.html"
-        if not page.exists():
+        if not job.finished:
             return error("the report is not written yet", 404)
+        try:
+            text = (job.directory / "report.html").read_text(encoding="utf-8")
+        except OSError:
+            return error("the report is not there (the run may have been cleared)", 404)
         headers = {k: v for k, v in SECURITY_HEADERS.items() if k != "Content-Security-Policy"}
-        return HTMLResponse(page.read_text(encoding="utf-8"), headers=headers)
+        return HTMLResponse(text, headers=headers)
 
     async def job_files(request: Request) -> Response:
         job = job_of(request)
-        if not job.finished or not job.directory.exists():
+        if not job.finished:
             return error("the run's files are not written yet", 404)
-        buffer = io.BytesIO()
-        with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
-            for path in sorted(job.directory.iterdir()):
-                if path.is_file():
-                    archive.write(path, f"imr-run-{job.id}/{path.name}")
+        try:
+            content = await asyncio.to_thread(_zip, job.directory, job.id)
+        except OSError:
+            return error("the run's files are not there (the run may have been cleared)", 404)
         headers = {
             "Content-Disposition": f'attachment; filename="imr-run-{job.id}.zip"',
             **SECURITY_HEADERS,
         }
-        return Response(buffer.getvalue(), media_type="application/zip", headers=headers)
+        return Response(content, media_type="application/zip", headers=headers)
 
     routes = [
         Route("/", index),
@@ -266,11 +303,23 @@ def create_app(manager: JobManager | None = None, llm: LLM | None = None) -> Sta
     @contextlib.asynccontextmanager
     async def lifespan(app: Starlette) -> AsyncIterator[None]:
         yield
-        jobs.close()
+        await asyncio.to_thread(jobs.close)
 
-    app = Starlette(routes=routes, lifespan=lifespan)
+    middleware = []
+    if allowed_hosts is not None:
+        middleware.append(Middleware(TrustedHostMiddleware, allowed_hosts=allowed_hosts))
+    app = Starlette(routes=routes, lifespan=lifespan, middleware=middleware)
     app.state.jobs = jobs
     return app
+
+
+def _zip(directory: Path, job_id: str) -> bytes:
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        for path in sorted(directory.iterdir()):
+            if path.is_file():
+                archive.write(path, f"imr-run-{job_id}/{path.name}")
+    return buffer.getvalue()
 
 
 def _read_example(name: str, filename: str) -> Any:

@@ -41,6 +41,10 @@ class Job:
     changed: threading.Condition = field(default_factory=threading.Condition)
 
     def to_json(self) -> dict[str, Any]:
+        with self.changed:  # never half an update
+            return self._json()
+
+    def _json(self) -> dict[str, Any]:
         return {
             "job": self.id,
             "state": self.state,
@@ -64,34 +68,37 @@ class Job:
             self.version += 1
             self.changed.notify_all()
 
-    def wait(self, seen: int, timeout: float) -> int:
-        """Block until the job changes after version `seen` (or `timeout`)."""
-        with self.changed:
-            self.changed.wait_for(lambda: self.version != seen, timeout)
-            return self.version
-
     @property
     def finished(self) -> bool:
         return self.state in ("done", "failed")
 
 
 class JobManager:
+    """At most `4 * workers` unfinished jobs (more are refused, so nobody can queue work
+    without end), and the latest `keep` finished ones with their files."""
+
     def __init__(self, workers: int = 2, keep: int = 50, root: Path | None = None) -> None:
         self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="imr-job")
         self.root = root or Path(tempfile.mkdtemp(prefix="imr-serve-"))
         self.keep = keep
+        self.backlog = 4 * workers
         self.jobs: OrderedDict[str, Job] = OrderedDict()
         self.lock = threading.Lock()
+        self.closed = False
 
-    def submit(self, scene: Scene, goals: GoalSpec, options: RunOptions) -> Job:
+    def submit(self, scene: Scene, goals: GoalSpec, options: RunOptions) -> Job | None:
+        """The new job, or None when too many are unfinished (or the server is closing)."""
         job_id = secrets.token_hex(8)
         job = Job(job_id, self.root / job_id)
         with self.lock:
+            unfinished = sum(not j.finished for j in self.jobs.values())
+            if self.closed or unfinished >= self.backlog:
+                return None
             self.jobs[job_id] = job
-            while len(self.jobs) > self.keep:
-                _, old = self.jobs.popitem(last=False)
-                shutil.rmtree(old.directory, ignore_errors=True)
-        self.pool.submit(self._run, job, scene, goals, options)
+            done = [k for k, j in self.jobs.items() if j.finished]
+            for old in done[: max(0, len(self.jobs) - self.keep)]:  # only finished ones go
+                shutil.rmtree(self.jobs.pop(old).directory, ignore_errors=True)
+            self.pool.submit(self._run, job, scene, goals, options)
         return job
 
     def get(self, job_id: str) -> Job | None:
@@ -99,7 +106,10 @@ class JobManager:
             return self.jobs.get(job_id)
 
     def close(self) -> None:
-        self.pool.shutdown(wait=False, cancel_futures=True)
+        """Cancel what has not started, wait for what runs, then remove every run's files."""
+        with self.lock:
+            self.closed = True
+        self.pool.shutdown(wait=True, cancel_futures=True)
         shutil.rmtree(self.root, ignore_errors=True)
 
     def _run(self, job: Job, scene: Scene, goals: GoalSpec, options: RunOptions) -> None:
@@ -124,10 +134,19 @@ class JobManager:
                 summary={k: summary.get(k) for k in keep},
             )
         except ImrError as exc:
-            job.update(state="failed", error=_one_line(exc))
+            _failed(job, _one_line(exc))
         except Exception as exc:  # a bug: one line for the page, the trace for the log
             traceback.print_exc()
-            job.update(state="failed", error=f"internal error (please report): {exc}")
+            _failed(job, f"internal error (please report): {_one_line(exc)}")
+
+
+def _failed(job: Job, error: str) -> None:
+    """The job failed: the stage it was in failed with it."""
+    with job.changed:
+        for stage, status in job.stages.items():
+            if status == "running":
+                job.stages[stage] = "failed"
+    job.update(state="failed", error=error)
 
 
 def _progress(job: Job, stage: str, event: str) -> None:
