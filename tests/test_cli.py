@@ -152,6 +152,7 @@ def test_examples_lists_the_bundled_cells(invoke: Any) -> None:
     assert plain(result.stdout).splitlines() == [
         "fixtured: Polish both pump housings and place them on the conveyor belt.",
         "polishing: Polish all workpieces and place them on the conveyor belt.",
+        "polishing-timed: Polish all workpieces and place them on the conveyor belt.",
         "timed-cell: Polish W1 on table A and W2 on table B, then put both on the belt.",
     ]
 
@@ -252,7 +253,7 @@ def test_schedule_unknown_example(invoke: Any) -> None:
     result = invoke("schedule", "--example", "welding")
     assert_no_traceback(result)
     assert result.exit_code == 1
-    names = "fixtured, polishing, timed-cell"
+    names = "fixtured, polishing, polishing-timed, timed-cell"
     assert result.stderr == f"error: unknown example 'welding'; choose one of: {names}\n"
 
 

@@ -117,6 +117,26 @@ def test_the_zone_changes_the_optimum_and_the_checker_sees_the_collision(
         assert heuristic.makespan is not None and heuristic.makespan >= 67
 
 
+@pytest.mark.parametrize(
+    ("example", "with_zone", "without_zone"),
+    [("timed-cell", 67, 40), ("polishing-timed", 180, 140)],
+)
+def test_each_timed_example_has_its_optima_proved(
+    example: str, with_zone: int, without_zone: int
+) -> None:
+    """The paper's cell in seconds: robot 1 loading the table while robot 3 unloads it
+    (and robot 2 polishes) is what the table's zone forbids."""
+    scene = load_scene(examples.example_file(example, "scene.json"))
+    plan = load_plan(examples.example_file(example, "plan.json"), scene)
+    zoned = build_graph(scene, plan)
+    free = build_graph(scene.model_copy(update={"zones": []}), plan)
+    a, b = solve(zoned, "cpsat", EXACT), solve(free, "cpsat", EXACT)
+    assert (a.status, a.makespan) == (SolveStatus.OPTIMAL, with_zone)
+    assert (b.status, b.makespan) == (SolveStatus.OPTIMAL, without_zone)
+    assert b.schedule is not None
+    assert any(p.startswith("zone ") for p in check_schedule(zoned, b.schedule))
+
+
 def test_the_unit_step_optimum_is_not_the_seconds_optimum(timed: tuple[Scene, TaskPlan]) -> None:
     """In steps, loading both parts at once (with the slow loader too) is optimal; in
     seconds the fast loader should load both. Every unit-optimal schedule uses the slow
