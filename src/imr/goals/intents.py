@@ -20,4 +20,4 @@ class Intent:
     via: list[str] = field(default_factory=list)
     partners: list[str] = field(default_factory=list)  # base or mate; for a move: join them
     checks: list[tuple[list[str], list[str]]] = field(default_factory=list)  # (wps, on any of)
-    lenient: bool = False  # "F1 from the left rack and F2 from the right rack": where they began
+    lenient: bool = False  # "P1 from the top shelf and P2 from the lower one": where they began

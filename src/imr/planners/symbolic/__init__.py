@@ -95,7 +95,7 @@ def _kept_out(
 
 
 def _not_asked(intents: list[Intent], without: dict[str, tuple[set[OperationType], str]]) -> None:
-    """'don't polish that one' and a clause that polishes it: which holds is the user's."""
+    """'skip the bevel on that one' and a clause that bevels it: which holds is the user's."""
     for intent in intents:
         for w in intent.workpieces:
             ops, where = without.get(w, (set(), ""))
@@ -107,7 +107,7 @@ def _not_asked(intents: list[Intent], without: dict[str, tuple[set[OperationType
 
 
 def _no_bare_joins(scene: Scene, intents: list[Intent]) -> None:
-    """'The two caps go on the frame': parts put onto their base where it can be
+    """'both lids go on the box': parts put onto their base where it can be
     assembled or welded, and no join asked. Placed, or fixed? The user's to say."""
     T = OperationType.TRANSPORT
     joins = {OperationType.WELD, OperationType.ASSEMBLE}
@@ -131,7 +131,7 @@ def _no_bare_joins(scene: Scene, intents: list[Intent]) -> None:
 
 
 def _no_idle_stops(scene: Scene, intents: list[Intent]) -> None:
-    """'it can go straight to the seam welding table and then out on the conveyor': a part
+    """'send it over to the grinder and then on to the tray': a part
     sent to a processing machine and on again, with nothing asked of it there. People mean
     the process more often than not; which one is theirs to say."""
     T = OperationType.TRANSPORT

@@ -83,7 +83,7 @@ class ClauseParser(PhraseParser):
     def repeat(self) -> Clause | None:
         """'do the same for V2', 'repeat this for W3', 'likewise for the brackets'."""
         w = self.word()
-        again = int(w in ("same", "the_same") and self.word(1) == "again")  # "same again for W2"
+        again = int(w in ("same", "the_same") and self.word(1) == "again")  # "same again for P5"
         if w not in REPEATS or (
             w in ("repeat", "same", "likewise", "the_same")
             and not (self.word(1 + again) in ("for", "with") or w == "repeat")
@@ -184,9 +184,9 @@ class ClauseParser(PhraseParser):
                 if w == ",":
                     self.take()
             elif w == "," and self.word(1) in ("without", "no") and self.word(2) in PROCESS_NOUNS:
-                self.take()  # ", without polishing"
+                self.take()  # "without <process>"
             elif w in ("without", "no") and self.word(1) in PROCESS_NOUNS:
-                self.take()  # "without beveling", "(no deburring needed)": nothing to add
+                self.take()  # "without beveling", "(no beveling required)": nothing to add
                 clause.without.append(self.vocab.process_of(self.take().word, self.named_processes))
                 while self.word() in ("it", "them", "needed", "required", "necessary"):
                     self.take()
@@ -200,7 +200,7 @@ class ClauseParser(PhraseParser):
             elif self.is_prep():
                 clause.preps.append(self.prep(follows=len(clause.objects)))
             elif clause.objects and clause.preps and self._state_relative(clause.objects[-1]):
-                pass  # "the parts on pallet 2 that aren't polished yet": of the parts
+                pass  # "the lids on tray 4 that still need welding": of the parts
             elif (
                 w in PARTICLES  # "pick the plates up", "weld them together"
                 or w in ADVERBS
@@ -256,7 +256,7 @@ class ClauseParser(PhraseParser):
         objects = self.phrases() if self.starts_phrase() else []
         while self.word() in COPULAS or self.word() in MODALS or self.word() in ("'s", "'re"):
             self.take()  # "before it's welded onto the frame"
-        if objects and self.word() in NEUTRAL_ADJECTIVES:  # "when a flange is done"
+        if objects and self.word() in NEUTRAL_ADJECTIVES:  # "once a spacer is finished"
             end = self.take()
             return Clause([], objects, [], start.start, end.end, self.sentence, remark=True)
         if objects and verb_form(self.word()) in ("third", "base"):  # "before it goes ..."
@@ -269,7 +269,7 @@ class ClauseParser(PhraseParser):
             sub = self.clause(("past", "base"), loose=True)
             sub.objects, sub.start = objects, start.start
             return sub
-        if objects and main is not None:  # "polish W1 before W2": the same again for W2
+        if objects and main is not None:  # "weld P1 before P2": the same again for P2
             gapped = Clause(main.verbs, objects, [], start.start, start.end, self.sentence)
             gapped.preps = [_shifted(p) for p in main.preps]
             self._adjuncts(gapped)

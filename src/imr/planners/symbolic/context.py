@@ -20,7 +20,7 @@ class Context:
     #: the next clause's objects, for "before welding them, polish the plates"
     ahead: Callable[[], list[str] | None] | None = None
 
-    #: in "when a flange is done", "a flange" is any flange
+    #: in "once a spacer is finished", "a spacer" is any spacer
     generic: bool = False
     #: the machines named last, for "there"
     place: list[str] = field(default_factory=list)

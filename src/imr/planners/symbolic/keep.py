@@ -31,7 +31,7 @@ from imr.vocabulary import OperationType
 T = OperationType.TRANSPORT
 PROCESSES = tuple(op for op in OperationType if op is not T)
 _NOT = frozenset({"not", "'t", "never", "no"})
-#: "not on this order", "not yet", "not to be moved": not part of this job.
+#: "not for this ticket", "not yet", "hands off": not part of this job.
 _NOT_NOW = JOB_WORDS | LATER_WORDS | frozenset({"yet", "today", "touched", "today's"})
 
 
@@ -120,7 +120,7 @@ class KeepParser(RemarkParser):
         return self._stays_clause(topic, preps + place, start)
 
     def _not_processed(self) -> Clause | None:
-        """'don't polish them', "don't bother chamfering it", 'do NOT polish', 'no
+        """'skip welding those', "no need to bevel it", 'do NOT weld', 'no
         processing', 'no more work on that one': these parts get no such process (moves stay
         allowed); asking for it elsewhere is a contradiction."""
         start = self.pos
@@ -228,7 +228,7 @@ class KeepParser(RemarkParser):
         return self._stays_clause(objects, places, start)
 
     def _forbidden(self, out_forbidden: list[OperationType]) -> bool:
-        """'No welding yet.', 'no polishing today': a process not to be done at all."""
+        """'No beveling for now.', 'no welding this shift': a process not to be done at all."""
         if self.word() not in ("no", "without") or self._process_word(1) is None:
             return False
         if self.pos != 0:
@@ -247,6 +247,6 @@ class KeepParser(RemarkParser):
 
 
 def _on(machine: Phrase) -> Phrase:
-    """'everything on <machine>', for "leave the infeed conveyor alone"."""
+    """'everything on <machine>', for "leave the exit tray alone"."""
     where = Prep("loc", "on", machine.start, machine.end, [machine], descriptive=True)
     return Phrase(machine.start, machine.end, machine.text, pronoun="all", modifiers=[where])

@@ -13,7 +13,7 @@
     verbs       := verb ( ("and" | "," | "and then") verb )*  -- "grind and polish"
     adjunct     := prep | particle | adverb | "first" | "there" | "respectively"
                  | ("without" | "no") process                -- "without beveling"
-                 | path-particle machine                      -- "send it down the belt"
+                 | path-particle machine                      -- "ship it down the chute"
                  | "to" clause                                -- "... to polish them"
     subordinate := ("before" | "after" | "once" | "when" | "as soon as") ( gerund-clause
                  | [phrases copula] participle | phrases copula "done" | phrases verb ...

@@ -132,7 +132,7 @@ class PhraseParser(WordClasses):
         if t is not None and t.entity is not None:
             ph.entity = t.entity
             self.take()
-            own = self.vocab.words_of(t.entity.id)  # "the Outfeed conveyor", "W1 plate"
+            own = self.vocab.words_of(t.entity.id)  # "the Exit chute", "P1 lid"
             while self.is_content() and singular(self.word()) in own:
                 self.take()
             if self.word().isdigit():  # "Pallet 3" where the scene has only "Pallet"
@@ -225,9 +225,9 @@ class PhraseParser(WordClasses):
                 return ph
 
     def _state_relative(self, ph: Phrase) -> bool:
-        """'that aren't polished yet', 'which have already been beveled', 'haven't been
-        chamfered yet' (after "whatever parts"): a state that narrows the phrase, as
-        "unpolished" or "beveled" would."""
+        """'that still need welding', 'which are already polished', 'that haven't been
+        ground' (after "whatever parts"): a state that narrows the phrase, as
+        "unwelded" or "polished" would."""
         k = 1 if self.word() in RELATIVES else 0
         if not k and not ph.free:
             return False
@@ -272,7 +272,7 @@ class PhraseParser(WordClasses):
         return True
 
     def _aside(self) -> bool:
-        """Skip ', which is misshapen,' when it asks for nothing."""
+        """Skip ', which is scratched,' when it asks for nothing."""
         end = self.pos + 2
         while end < len(self.tokens) and self.tokens[end].word != ",":
             end += 1
@@ -342,7 +342,7 @@ class PhraseParser(WordClasses):
         except InstructionError:
             if role != "for":
                 raise
-            self.pos = save  # "for the next cycle": a purpose, not followed
+            self.pos = save  # "for the afternoon batch": a purpose, not followed
             while not self.at_end() and self.word() not in (",", "and", "then", ":"):
                 if self.word() in PROCESS_NOUNS or is_base_process(self.word()):
                     raise self.fail() from None  # a purpose asking for a process: not dropped

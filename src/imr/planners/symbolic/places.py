@@ -49,7 +49,7 @@ class PlaceReader:
                 if not self.ctx.place:
                     raise InstructionError(f"'{pp.word}' in {ref.where} names no machine before it")
                 kinds, ids, one = {"machines"}, list(self.ctx.place), True
-            elif pp.role == "for":  # "for a quality check", "for the next cycle"
+            elif pp.role == "for":  # "for inspection", "for the afternoon batch"
                 try:
                     kinds, ids, one = self._targets(pp, ref) if pp.targets else (set(), [], False)
                 except InstructionError:

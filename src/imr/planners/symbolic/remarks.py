@@ -38,7 +38,7 @@ class RemarkParser(ClauseParser):
     pending: Clause  # the clause a remark or a "needs" sentence begins with
 
     def _needs(self, topic: list[Phrase], preps: list[Prep]) -> Clause | None:
-        """'V3 only needs polishing', 'Bracket 1 needs its edges beveled before ...'."""
+        """'Q2 only needs welding', 'Lid 4 needs its rim polished before ...'."""
         save = self.pos
         while self.word() in ("only", "just", "also", "still", "both", "all", "each"):
             self.take()
@@ -52,7 +52,7 @@ class RemarkParser(ClauseParser):
             self.pos = save
             return None
         if self.word() in POSSESSIVES or self.word() in DETERMINERS or self.word() in PRONOUNS:
-            self.take()  # "its edges beveled", "them polished": done to `topic`
+            self.take()  # "its rim polished", "them welded": done to `topic`
             while self.is_content() and not self._process_participle():
                 self.take()
         verbs: list[Verb] = []

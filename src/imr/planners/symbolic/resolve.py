@@ -10,8 +10,8 @@ A machine after a preposition is read by what the clause can do with it:
 - after "arriving", "clamped", "that are" ...: where they are;
 - "via"/"through": a machine to pass on the way.
 
-A workpiece after "onto", "to" or "with" is the part's base or mate ("weld each rib onto
-the base plate"); for a move, the workpiece to join ("put the cover on the housing").
+A workpiece after "onto", "to" or "with" is the part's base or mate ("weld each tab onto
+the main panel"); for a move, the workpiece to join ("put the cover on the housing").
 """
 
 from __future__ import annotations
@@ -125,7 +125,7 @@ class Resolver(PlaceReader):
         return copies
 
     def _manner(self, verb: Verb, op: OperationType) -> list[str]:
-        """'rough-polish' on the 'Rough polishing table' when the scene has one."""
+        """'rough-polish' on a machine whose name says 'rough', when the scene has one."""
         if verb.manner is None:
             return []
         return [
@@ -217,7 +217,7 @@ class Resolver(PlaceReader):
 
     def _clause(self, clause: Clause, ref: Referrer, where: str) -> list[Intent]:
         if not clause.verbs:  # a remark: it names what the next clause's pronouns mean
-            self.ctx.generic = True  # "when a flange is done": each flange
+            self.ctx.generic = True  # "once a spacer is finished": each spacer
             near = Places(
                 located=[(min(p.follows, len(clause.objects)) - 1, p) for p in clause.preps]
             )
@@ -251,7 +251,7 @@ class Resolver(PlaceReader):
             if pp.role == "by" and pp.process is not None:
                 processes = [pp.process if v.base in _JOINING else v.op for v in verbs]
                 processes = [p for p in processes if p is not T]
-        # A first reading of the objects, for "screw each cover onto its housing"; it may
+        # A first reading of the objects, for "fit each lid onto its box"; it may
         # fail where a place narrows them, and they are read again below.
         before = list(self.ctx.last)
         with suppress(InstructionError):

@@ -89,7 +89,7 @@ class SceneWords:
     @staticmethod
     def _machine(ident: str, kind: MachineKind) -> Named:
         id_words = list(_words(ident))
-        designator = None  # "1" of "Table 1", "a" of "Polishing table A"
+        designator = None  # "1" of "Table 1", "b" of "Weld station B"
         if len(id_words) > 1 and (id_words[-1].isdigit() or len(id_words[-1]) == 1):
             designator = id_words.pop().lstrip("0") or "0"
         elif (named := trailing_number(ident)) is not None:

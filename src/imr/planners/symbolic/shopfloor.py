@@ -97,7 +97,7 @@ class ShopFloorParser(KeepParser):
         return []
 
     def _nothing_else(self) -> Clause | None:
-        """'Nothing else to do on pallet A this shift', "that's all for them": no request."""
+        """'Nothing more for tray 3 today', "that's it for those": no request."""
         start = self.pos
         if not (self.word() == "nothing" or (self.word() == "that" and self.word(1) == "'s"
                                               and self.word(2) == "all")):  # fmt: skip
@@ -262,7 +262,7 @@ class ShopFloorParser(KeepParser):
         return objects
 
     def _give(self) -> Clause | None:
-        """'give it a buff', 'give the flanges a quick polish': the process, on them."""
+        """'give it a weld', 'give the lids a quick bevel': the process, on them."""
         start = self.pos
         objects = self._parts_after(("give", "gave"))
         if objects is None:

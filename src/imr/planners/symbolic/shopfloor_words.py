@@ -73,7 +73,7 @@ STAY_VERBS = frozenset(
 LATER_WORDS = frozenset(words("later tomorrow tomorrows tomorrow's afterwards_later next_shift"))
 #: "leave W1 alone", "leave them where they are", "as it is".
 LEAVE_ENDINGS = frozenset(words("alone untouched be put"))
-#: Words that name the job itself: "not on this order", "not this job", "not in the run".
+#: Words that name the job itself: "not for this batch", "not this job", "not in the run".
 JOB_WORDS = frozenset(words("wo job order run batch list lot ticket"))
 
 #: Words a declarative remark is recognised by: it states, it does not ask.

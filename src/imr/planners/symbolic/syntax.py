@@ -30,7 +30,7 @@ class Phrase:
     ordinals: list[int] = field(default_factory=list)  # 1-based; -1 is "last"
     numbers: list[str] = field(default_factory=list)  # "workpieces 1 and 2"
     of: Phrase | None = None  # "the edges of <of>", "<of>'s surface"
-    modifiers: list[Prep] = field(default_factory=list)  # "clamped in the fixture"
+    modifiers: list[Prep] = field(default_factory=list)  # "held in the jig"
     excluded: list[Phrase] = field(default_factory=list)  # "all plates except W2"
     belongs: Phrase | None = None  # "the ribs that belong to B1"
     free: bool = False  # "whatever ...": a relative clause may follow without "that"
@@ -79,7 +79,7 @@ class Clause:
     respectively: bool = False
     gapped: bool = False  # "... and W2 to the bin": the verbs of the clause before
     repeat: bool = False  # "do the same for V2": the clauses before, for `objects`
-    #: a remark ("K3 is a spare"), or "when a flange is done": names workpieces, does nothing
+    #: a remark ("Z9 is a reject"), or "once a spacer is finished": names workpieces, does nothing
     remark: bool = False
     #: "leave C3 alone", "B2 stays on Pallet A", "the seals come later": kept out of the job
     stays: bool = False
