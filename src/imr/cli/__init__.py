@@ -17,6 +17,14 @@ import sys
 from typing import Any, NamedTuple
 
 TITLE = "Industrial multi-robot task planning, scheduling and program generation."
+#: How the typer app is made, here so that the real app and the help index agree.
+APP_SETTINGS: dict[str, Any] = {
+    "name": "imr",
+    "help": TITLE,
+    "no_args_is_help": True,
+    "add_completion": False,
+    "pretty_exceptions_enable": False,
+}
 
 
 class Entry(NamedTuple):
@@ -97,13 +105,7 @@ def index_app() -> Any:
     print `imr --help` without importing any command module."""
     import typer
 
-    index = typer.Typer(
-        name="imr",
-        help=TITLE,
-        no_args_is_help=True,
-        add_completion=False,
-        pretty_exceptions_enable=False,
-    )
+    index = typer.Typer(**APP_SETTINGS)
     index.callback()(_never_run)
     for name, entry in COMMANDS.items():
         if entry.group:

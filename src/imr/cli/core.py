@@ -16,16 +16,10 @@ from typing import ParamSpec, TypeVar
 import typer
 from rich.console import Console
 
-from imr.cli import TITLE
+from imr.cli import APP_SETTINGS
 from imr.errors import ImrError, InputError, InternalError, UserError
 
-app = typer.Typer(
-    name="imr",
-    help=TITLE,
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-)
+app = typer.Typer(**APP_SETTINGS)
 
 
 @app.callback()

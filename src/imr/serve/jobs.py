@@ -16,7 +16,7 @@ import threading
 import traceback
 from collections import OrderedDict
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -154,8 +154,6 @@ def _progress(job: Job, stage: str, event: str) -> None:
 
 
 def _with_goals(options: RunOptions, goals: GoalSpec) -> RunOptions:
-    from dataclasses import replace
-
     return replace(options, goals=goals, goals_source="the goals of the page")
 
 

@@ -13,7 +13,9 @@ A real cell fails in a few ways, and each leaves the cell in its own state:
 
 A fault is asked for at one skill call of one operation (`O4:detect_object`, the first
 call; `O4:detect_object#2`, the second; `:kind` to choose the kind, else the natural
-one for that skill), or for every skill call with a seeded probability. The plan travels
+one for that skill; a kind the call cannot have, such as `dropped` with an empty
+gripper, falls back to the natural one), or for every skill call with a seeded
+probability. The plan travels
 to the sandbox as JSON (`to_json`), and `Injector` is what the skills consult there.
 """
 

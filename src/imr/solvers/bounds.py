@@ -50,7 +50,10 @@ def resource_load(graph: DisjunctiveGraph) -> int:
 
 def heads_and_tails(graph: DisjunctiveGraph) -> int:
     """The strongest one-resource relaxation with heads and tails (see the module)."""
-    before, after = heads(graph), tails(graph)
+    return _one_resource(graph, heads(graph), tails(graph))
+
+
+def _one_resource(graph: DisjunctiveGraph, before: dict[str, int], after: dict[str, int]) -> int:
     best = 0
     for jobs in _unary_resources(graph, before, after):
         best = max(best, jackson_preemptive(jobs))
@@ -61,7 +64,10 @@ def heads_and_tails(graph: DisjunctiveGraph) -> int:
 
 
 def lower_bound(graph: DisjunctiveGraph) -> int:
-    return max(longest_chain(graph), resource_load(graph), heads_and_tails(graph))
+    """The best of the bounds above, with heads and tails computed once for all of them."""
+    before, after = heads(graph), tails(graph)
+    chain = max((before[n.id] + n.duration for n in graph.nodes), default=0)
+    return max(chain, resource_load(graph), _one_resource(graph, before, after))
 
 
 def jackson_preemptive(jobs: list[Job]) -> int:

@@ -165,7 +165,7 @@ class CpSatSolver:
     def solve(self, graph: DisjunctiveGraph, options: SolverOptions) -> SolveResult:
         began = time.perf_counter()
         proved = lower_bound(graph)
-        warm = best_heuristic(graph, options)
+        warm = best_heuristic(graph, options, proved)
         large = len(graph.nodes) >= LARGE_MODEL
         if large:
             until = began + SAMPLING_SHARE * options.time_limit

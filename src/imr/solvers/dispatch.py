@@ -95,10 +95,13 @@ class BestRuleSolver:
         )
 
 
-def best_heuristic(graph: DisjunctiveGraph, options: SolverOptions) -> SolveResult:
-    """The shortest schedule among FIFO and the rules (FIFO's result if all are stuck)."""
+def best_heuristic(
+    graph: DisjunctiveGraph, options: SolverOptions, bound: int | None = None
+) -> SolveResult:
+    """The shortest schedule among FIFO and the rules (FIFO's result if all are stuck);
+    `bound`: the lower bound, when the caller has computed it already."""
     began = time.perf_counter()
-    bound = lower_bound(graph)
+    bound = lower_bound(graph) if bound is None else bound
     results = [as_result("fifo", graph, list_schedule(graph, first_in), began, bound)]
     for rule in Rule:
         results.append(as_result(rule.value, graph, run_rule(graph, rule), began, bound))
