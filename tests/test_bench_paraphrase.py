@@ -20,7 +20,7 @@ from imr.errors import InputError
 from imr.goals.compile import compile_goals
 from imr.goals.models import GoalSpec
 from imr.plan.models import Operation, Precedence, TaskPlan
-from imr.scene import Scene
+from imr.scene import Scene, parse_scene
 from imr.vocabulary import OperationType
 from tests.strategies import random_cells
 
@@ -178,3 +178,36 @@ def test_cli_names_the_planners_when_a_method_is_not_one() -> None:
     result = CliRunner().invoke(app, ["bench", "--tier", "paraphrase", "--method", "oracle"])
     assert result.exit_code == 1
     assert "choose from auto, goal, imr, symbolic" in result.output
+
+
+def test_a_base_sent_on_to_where_its_part_is_joined_passes_the_grader() -> None:
+    """A base with a process and no destination goes on to the machine where another goal
+    joins a part onto it: that move is asked for, by the other goal."""
+    scene = parse_scene({
+        "robots": [
+            {"id": "R1", "devices": ["magnetic_gripper", "handheld_camera"],
+             "workspace": ["Pallet", "Polisher", "Press"]},
+            {"id": "R2", "devices": ["polishing_tool", "handheld_camera"], "workspace": ["Polisher"]},
+            {"id": "R3", "devices": ["screwdriver", "handheld_camera"], "workspace": ["Press"]},
+        ],
+        "machines": [
+            {"id": "Pallet", "kind": "pallet", "operations": ["transport"],
+             "workpieces": ["B1", "P1"]},
+            {"id": "Polisher", "kind": "polishing_table", "operations": ["transport", "polish"]},
+            {"id": "Press", "kind": "other", "operations": ["transport", "assemble"],
+             "capacity": 2},
+        ],
+        "workpieces": [{"id": "B1", "type": "base"},
+                       {"id": "P1", "type": "pin", "assemble_onto": "B1"}],
+    })  # fmt: skip
+    spec = GoalSpec.model_validate(
+        {"goals": [{"workpiece": "P1", "processes": ["assemble"]},
+                   {"workpiece": "B1", "processes": ["polish"]}]}
+    )  # fmt: skip
+    plan = compile_goals(scene, spec).plan
+    assert any(op.workpiece == "B1" and op.machine_2 == "Press" for op in plan.operations)
+    assert end_state_problems(scene, spec, plan) == []
+    wrong = plan.model_copy(
+        update={"operations": [op for op in plan.operations if op.workpiece == "B1"]}
+    )
+    assert any("after its last process" in p for p in end_state_problems(scene, spec, wrong))

@@ -52,7 +52,11 @@ def walk(scene: Scene, plan: TaskPlan, wp: str) -> Walk:
     return Walk(processes, moves, end)
 
 
-def _goal_problems(scene: Scene, goal: WorkpieceGoal, got: Walk) -> list[str]:
+def _goal_problems(
+    scene: Scene, goal: WorkpieceGoal, got: Walk, joined_at: frozenset[str] = frozenset()
+) -> list[str]:
+    """`joined_at`: machines where parts are joined onto this workpiece. A base with no
+    destination may end there: another goal sends it."""
     wp = goal.workpiece
     had = set(scene.workpieces_by_id[wp].states)
     wanted = [p for p in goal.processes if RESULT_STATE[p.type] not in had]  # done already
@@ -69,7 +73,8 @@ def _goal_problems(scene: Scene, goal: WorkpieceGoal, got: Walk) -> list[str]:
         problems.append(f"{wp}: moved {got.moves} time(s), the goal says it stays")
     if goal.destination and got.end != goal.destination:
         problems.append(f"{wp}: ends on {got.end!r}, the goal is {goal.destination!r}")
-    if not goal.destination and got.processes and got.end != got.processes[-1][1]:
+    ended_elsewhere = got.end != got.processes[-1][1] if got.processes else False
+    if not goal.destination and ended_elsewhere and got.end not in joined_at:
         problems.append(
             f"{wp}: moved on to {got.end!r} after its last process; the goal gives no destination"
         )
@@ -89,11 +94,16 @@ def end_state_problems(scene: Scene, spec: GoalSpec, plan: TaskPlan) -> list[str
         for g in spec.goals
         if any(p.type in JOINS for p in g.processes)
     }
+    joined_at: dict[str, set[str]] = {}
+    for op in plan.operations:
+        base = scene.workpieces_by_id[op.workpiece].assemble_onto
+        if op.type in JOINS and base is not None:
+            joined_at.setdefault(base, set()).add(op.machine_1)
     for w in scene.workpieces:
         got = walk(scene, plan, w.id)
         goal = goals.get(w.id)
         if goal is not None:
-            problems += _goal_problems(scene, goal, got)
+            problems += _goal_problems(scene, goal, got, frozenset(joined_at.get(w.id, ())))
         elif got.processes:
             problems.append(f"{w.id}: receives {_list([k for k, _ in got.processes])}, not asked")
         elif got.moves and w.id not in bases:
