@@ -187,7 +187,8 @@ def test_a_base_sent_on_to_where_its_part_is_joined_passes_the_grader() -> None:
         "robots": [
             {"id": "R1", "devices": ["magnetic_gripper", "handheld_camera"],
              "workspace": ["Pallet", "Polisher", "Press"]},
-            {"id": "R2", "devices": ["polishing_tool", "handheld_camera"], "workspace": ["Polisher"]},
+            {"id": "R2", "devices": ["polishing_tool", "handheld_camera"],
+             "workspace": ["Polisher"]},
             {"id": "R3", "devices": ["screwdriver", "handheld_camera"], "workspace": ["Press"]},
         ],
         "machines": [
