@@ -6,13 +6,14 @@ wall times and CP-SAT's progress within a time limit depend on both.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import platform
 import statistics
 import sys
 from datetime import UTC, datetime
-from importlib.metadata import version
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +21,25 @@ from imr.solvers import SolveResult
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
+LOCK = HERE.parent / "constraints.txt"
+
+
+def installed(package: str) -> str | None:
+    """The installed version of `package`, or None where it is not installed (PyJobShop
+    is the optional `bench` extra)."""
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return None
+
+
+def lock_digest() -> str | None:
+    """The first 12 hex digits of constraints.txt's SHA-256: which pinned set the
+    environment was installed from (None when the file is not beside the benchmarks)."""
+    try:
+        return hashlib.sha256(LOCK.read_bytes()).hexdigest()[:12]
+    except OSError:
+        return None
 
 
 def cpu_model() -> str:
@@ -41,6 +61,9 @@ def machine_info() -> dict[str, Any]:
         "python": platform.python_version(),
         "implementation": platform.python_implementation(),
         "ortools": version("ortools"),
+        "pyjobshop": installed("pyjobshop"),
+        "imr": installed("imr-llm"),
+        "lock": lock_digest(),
         "cpu_count": os.cpu_count(),
         "platform": platform.platform(),
         "cpu_model": cpu_model(),
@@ -50,9 +73,12 @@ def machine_info() -> dict[str, Any]:
 
 def measured_on(meta: dict[str, Any]) -> str:
     """The sentence every results page opens with, so timings are read in context."""
+    libraries = f"Python {meta['python']}, OR-Tools {meta['ortools']}"
+    if meta.get("pyjobshop"):
+        libraries += f", PyJobShop {meta['pyjobshop']}"
     return (
         f"Measured {meta['date']} on {meta['cpu_count']} CPUs ({meta['cpu_model']}), "
-        f"Python {meta['python']}, OR-Tools {meta['ortools']}; whole run "
+        f"{libraries} (constraints.txt {meta.get('lock') or 'not found'}); whole run "
         f"{meta['elapsed_s']:.0f} s."
     )
 

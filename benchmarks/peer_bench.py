@@ -25,7 +25,6 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
@@ -390,7 +389,7 @@ def markdown(data: dict[str, Any]) -> str:
         "# imr's CP-SAT beside PyJobShop",
         f"Both with a time limit of {settings['time_limit']:g} s, {settings['workers']} "
         f"workers and seed {settings['seed']}, run one after the other on each instance, "
-        f"alternating which goes first. {measured_on(meta)} PyJobShop {meta['pyjobshop']}. "
+        f"alternating which goes first. {measured_on(meta)} "
         "Times are wall times around each call: for imr, `solve(graph, 'cpsat')` (its CP-SAT "
         "model, heuristic hint (the best of FIFO and the dispatching rules) and checker; "
         "its time limit covers all of that); for PyJobShop, "
@@ -465,7 +464,7 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError:
         print(INSTALL_HINT, file=sys.stderr)
         return 2
-    machine, began = machine_info() | {"pyjobshop": version("pyjobshop")}, time.perf_counter()
+    machine, began = machine_info(), time.perf_counter()
     chosen = select(args.sets, args.instances)
     if isinstance(chosen, str):
         print(chosen, file=sys.stderr)

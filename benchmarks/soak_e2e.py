@@ -24,6 +24,7 @@ from typing import Any
 
 from hypothesis import HealthCheck, given, settings
 
+from benchmarks.common import machine_info
 from imr.errors import GoalsError
 from imr.goals import parse_goals
 from imr.pipeline import RunOptions, run
@@ -95,7 +96,7 @@ def main() -> None:
     soak()
     cases = sum(tally.values())
     report = {
-        "date": time.strftime("%Y-%m-%d"),
+        "machine": machine_info(),
         "cases": cases,
         "wall_s": round(time.perf_counter() - began, 1),
         "outcomes": dict(tally.most_common()),

@@ -28,6 +28,7 @@ from typing import Any
 
 from hypothesis import HealthCheck, given, settings
 
+from benchmarks.common import machine_info
 from imr.goals import parse_goals
 from imr.pipeline import run
 from imr.scene import Scene
@@ -105,7 +106,7 @@ def main() -> None:
     soak()
     injected = sum(n for k, n in tally.items() if k.startswith("fault injected"))
     report = {
-        "date": time.strftime("%Y-%m-%d"),
+        "machine": machine_info(),
         "cases": args.cases,
         "runs_with_a_fault": injected,
         "wall_s": round(time.perf_counter() - began, 1),

@@ -18,6 +18,8 @@ import sys
 import time
 from pathlib import Path
 
+from benchmarks.common import machine_info
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "src" / "imr" / "examples" / "polishing" / "scene.json"
 _SCRIPT = Path(sys.executable).parent / "imr"  # the console script, as users start it
@@ -42,6 +44,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
+    meta = machine_info()
     times: dict[str, list[float]] = {name: [] for name in COMMANDS}
     for _ in range(args.runs):
         for name, argv in COMMANDS.items():
@@ -55,7 +58,9 @@ def main() -> None:
         rows[name] = {"median_s": round(med, 3), "ratio": round(med / base, 1)}
         print(f"| `{name}` | {med:.3f} | {med / base:.1f} |")
     if args.out:
-        args.out.write_text(json.dumps({"runs": args.runs, "commands": rows}, indent=2) + "\n")
+        args.out.write_text(
+            json.dumps({"machine": meta, "runs": args.runs, "commands": rows}, indent=2) + "\n"
+        )
 
 
 if __name__ == "__main__":

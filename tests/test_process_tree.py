@@ -28,7 +28,8 @@ TREE: dict[str, Any] = json.loads(default_tree_path().read_text())
 
 
 def node(data: dict[str, Any], index: int) -> dict[str, Any]:
-    return next(n for n in data["nodes"] if n["index"] == index)
+    nodes: list[dict[str, Any]] = data["nodes"]
+    return next(n for n in nodes if n["index"] == index)
 
 
 def problems(data: dict[str, Any]) -> list[str]:

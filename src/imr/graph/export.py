@@ -23,9 +23,9 @@ _STYLE = {
 
 def _vertex(node: Node) -> dict[str, Any]:
     data = asdict(node) | {"candidates": list(node.candidates)}
-    durations = data.pop("durations")
-    if durations:  # per-robot durations, where they differ
-        data["durations"] = dict(durations)
+    del data["durations"]
+    if node.durations:  # per-robot durations, where they differ
+        data["durations"] = dict(node.durations)
     return data
 
 
