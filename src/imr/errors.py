@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -100,6 +101,9 @@ class InstructionError(UserError):
         super().__init__(message)
         self.words = tuple(words)
         self.hints: tuple[str, ...] = ()
+        #: readings to confirm (`imr.planners.readings.Reading`), best first: what the
+        #: instruction may mean where the planner could not settle on one meaning
+        self.readings: tuple[Any, ...] = ()
 
 
 class UnknownNameError(UserError, KeyError):

@@ -137,6 +137,7 @@ class RunResult:
             "failed_stage": self.failed_stage,
             "error": None if self.error is None else str(self.error),
             "hints": list(getattr(self.error, "hints", ())),
+            "readings": [r.to_json() for r in getattr(self.error, "readings", ())],
             "timings_s": {k: round(v, 4) for k, v in self.timings.items()},
             "llm_usage": usage,
             "stop": None if self.stop is None else _stop_summary(self.stop),

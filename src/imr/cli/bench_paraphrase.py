@@ -15,14 +15,17 @@ from imr.llm import LLM
 from imr.planners import PLANNERS
 
 COLUMNS = ("tasks", *Outcome)
+#: For the refused: reading 1 right, another reading right, no reading right.
+READING_COLUMNS = {"reading_1_right": "r1 right", "some_reading_right": "r2-3 right",
+                   "no_reading_right": "none right"}  # fmt: skip
 
 
 def _table(records: list[ParaphraseRecord]) -> Table:
     table = Table(title="IMR-Bench paraphrase tier")
-    for col in ("method/batch", *COLUMNS):
+    for col in ("method/batch", *COLUMNS, *READING_COLUMNS.values()):
         table.add_column(col, justify="left" if col == "method/batch" else "right")
     for key, row in summarize(records).items():
-        table.add_row(key, *(str(row[c]) for c in COLUMNS))
+        table.add_row(key, *(str(row[c]) for c in (*COLUMNS, *READING_COLUMNS)))
     return table
 
 

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import shlex
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.progress import Progress, SpinnerColumn, TaskID, TextColumn, TimeElapsedColumn
@@ -108,14 +109,34 @@ def _understood(result: RunResult) -> None:
         out.print(f"  {line}", markup=False)
 
 
-def _fail(result: RunResult) -> None:
+def _readings(readings: tuple[Any, ...], scene: Path | None, out_dir: Path | None) -> None:
+    """'did you mean:' with the readings numbered, and how to run one."""
+    err.print("did you mean:", markup=False)
+    for n, reading in enumerate(readings, 1):
+        unused = f"  (not used: {', '.join(reading.unused)})" if reading.unused else ""
+        err.print(f"  {n}. {reading.wording}{unused}", markup=False)
+    if out_dir is not None:
+        err.print(
+            f"run one: imr run {shlex.quote(str(scene or 'SCENE'))} --goals "
+            f"{shlex.quote(str(out_dir / 'readings' / '1.goals.json'))}",
+            markup=False,
+        )
+    else:
+        err.print("add --out DIR to save them as goals files that --goals runs", markup=False)
+
+
+def _fail(result: RunResult, scene: Path | None = None, out_dir: Path | None = None) -> None:
     error = result.error
     if error is not None:
         lines = error.lines() if isinstance(error, InputError) else [str(error)]
         for line in lines:
             err.print(f"error: {result.failed_stage}: {line}", markup=False)
-        for hint in getattr(error, "hints", ()):  # how to reword a refused instruction
-            err.print(f"hint: {hint}", markup=False)
+        readings = getattr(error, "readings", ())
+        if readings:
+            _readings(readings, scene, out_dir)
+        else:
+            for hint in getattr(error, "hints", ()):  # how to reword a refused instruction
+                err.print(f"hint: {hint}", markup=False)
         code = EXIT_INPUT
         if isinstance(error, NoScheduleError):
             code = EXIT_NO_SCHEDULE
@@ -210,4 +231,4 @@ def run_command(
     if result.stop is not None:
         print_stop(result.stop, len(result.graph.nodes) if result.graph else 0, out_dir)
         raise typer.Exit(EXIT_STOPPED)
-    _fail(result)
+    _fail(result, scene, out_dir)

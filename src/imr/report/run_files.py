@@ -23,6 +23,22 @@ def _dump(path: Path, data: Any) -> Path:
     return path
 
 
+def write_readings(result: RunResult, out: Path) -> list[Path]:
+    """readings/1.goals.json, 2.goals.json, ...: the readings of an unsure instruction,
+    each a goals file that `imr run SCENE --goals FILE` runs."""
+    readings = getattr(result.error, "readings", ())
+    if not readings:
+        return []
+    folder = out / "readings"
+    folder.mkdir(exist_ok=True)
+    for stale in folder.glob("*.goals.json"):
+        stale.unlink()
+    return [
+        _dump(folder / f"{n}.goals.json", r.goals.model_dump(mode="json", exclude_defaults=True))
+        for n, r in enumerate(readings, 1)
+    ]
+
+
 def write_run(result: RunResult, out: Path) -> list[Path]:
     """Write what the run produced (as far as it got) and return the paths."""
     out.mkdir(parents=True, exist_ok=True)
@@ -31,6 +47,7 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
     written.append(_dump(out / "scene.json", result.scene.model_dump(mode="json")))
     if result.understood is not None:
         written.append(_dump(out / "goals.json", result.understood.model_dump(mode="json")))
+    written += write_readings(result, out)
     plan = result.final_plan
     if plan is not None:
         written.append(_dump(out / "plan.json", plan.model_dump(mode="json")))

@@ -19,7 +19,7 @@ from imr.goals.route import Router
 from imr.goals.understood import goals_from_plan
 from imr.plan.validate import check_plan
 from imr.planners.base import PlanResult
-from imr.planners.symbolic.advice import advise
+from imr.planners.symbolic.advice import advise, understood
 from imr.planners.symbolic.lexicon import LLM_HINT
 from imr.planners.symbolic.parse import parse
 from imr.planners.symbolic.resolve import Resolver
@@ -32,11 +32,27 @@ class SymbolicPlanner:
     name = "symbolic"
 
     def plan(self, scene: Scene, instruction: str) -> PlanResult:
+        # imported here: the readings use this package's lexicon, so they load after it
+        from imr.planners.readings import doubts, propose
+        from imr.planners.tolerant import TolerantReader
+
         try:
-            return self._plan(scene, instruction)
+            result = self._plan(scene, instruction)
         except InstructionError as exc:
             exc.hints = advise(scene, instruction, exc, self._plan)
+            exc.readings = tuple(
+                propose(scene, instruction, sentences=lambda: understood(scene, instruction,
+                                                                         self._plan))
+            )  # fmt: skip
             raise
+        doubt = doubts(scene, result.plan, TolerantReader(scene), instruction)
+        if doubt and result.goals is not None:
+            error = InstructionError(
+                f"unsure of {instruction.strip()!r}: {'; '.join(doubt)}; confirm a reading"
+            )
+            error.readings = tuple(propose(scene, instruction, first=[result.goals]))
+            raise error
+        return result
 
     def _plan(self, scene: Scene, instruction: str) -> PlanResult:
         vocab = SceneWords(scene)

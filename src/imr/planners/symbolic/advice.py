@@ -45,7 +45,7 @@ def suggestions(scene: Scene, words: tuple[str, ...]) -> list[str]:
     return out
 
 
-def _understood(scene: Scene, text: str, plan: Plan) -> list[GoalSpec]:
+def understood(scene: Scene, text: str, plan: Plan) -> list[GoalSpec]:
     """The goals of each sentence that plans on its own (none for a single sentence)."""
     parts = sentences(tokenize(text, scene))
     if len(parts) < 2:
@@ -75,7 +75,7 @@ def advise(scene: Scene, text: str, error: InstructionError, plan: Plan) -> tupl
                 hints.append(
                     f'this wording works: "{wording(scene, _changed(scene, result.goals))}"'
                 )
-    parts = _understood(scene, text, plan)
+    parts = understood(scene, text, plan)
     if parts:
         hints.append(
             "understood of the rest: "

@@ -83,7 +83,7 @@ class PlaceReader:
                 out.dest, out.one = ids, one
             elif moves and pp.role == "loc":
                 unplaced.append((pp, ids, one))
-            elif processes and pp.role == "goal":
+            elif processes and (pp.role == "goal" or (pp.role == "loc" and self._empty(ids))):
                 raise InstructionError(
                     f"{_names(ids)} in {ref.where} does not host {processes[-1].value}; "
                     f"machines that do: {self._hosts_of(processes[-1])}"
@@ -129,6 +129,12 @@ class PlaceReader:
 
     def _hosts(self, ids: list[str], op: OperationType) -> bool:
         return any(self.scene.machines_by_id[m].hosts(op) for m in ids)
+
+    def _empty(self, ids: list[str]) -> bool:
+        """No workpiece starts there: 'weld W1 at the rack' cannot say where W1 is."""
+        return not any(
+            self.scene.initial_location.get(w) in ids for w in self.scene.workpieces_by_id
+        )
 
     def _hosts_of(self, op: OperationType) -> str:
         return _names([m.id for m in self.scene.machines if m.hosts(op)]) or "none"

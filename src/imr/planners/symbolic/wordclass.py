@@ -120,7 +120,24 @@ class WordClasses(Cursor):
             return False
         if singular(w) not in self.vocab.vocabulary:
             return True
+        if self._process_in_a_list(k):
+            return True  # "Deburr and weld ..." beside a "Deburr station", a "Weld table"
         return self.starts_phrase(k + 1) or self.is_prep(k + 1) or self.word(k + 1) in PARTICLES
+
+    def _process_in_a_list(self, k: int) -> bool:
+        """A process verb that a machine's name also uses ("Weld table"), followed by what
+        continues a list of steps (another verb, a comma, an arrow, the end): a verb.
+        Alone or before a noun it may name the machine ("the weld table", "Weld: W1")."""
+        w = self.word(k)
+        base = VERB_FORMS.get(w)
+        if base is None or VERBS[base] is T:
+            return False
+        nxt = self.tok(k + 1)
+        if nxt is None:
+            return self.tok(k - 1) is not None  # "BR-1: bevel, weld" ends on a verb
+        if nxt.word in (",", "->", "then", "and_then"):
+            return True
+        return nxt.word in ("and", "&") and self.is_verb(k + 2, ("base",))
 
     def is_content(self, k: int = 0) -> bool:
         t = self.tok(k)

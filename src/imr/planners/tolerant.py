@@ -1,0 +1,367 @@
+"""The tolerant reader: the goals an instruction most likely means, read from what it
+mentions rather than from its grammar.
+
+The symbolic planner's parser reads a closed grammar and refuses what falls outside it.
+This reader is built apart from it, on purpose: it looks only for the things a goal is
+made of, sentence by sentence: which workpieces (by id, range, type, position, "all",
+"the rest", a pronoun), which processes (verbs and process nouns, unless negated or a
+state: "already polished"), where to (a machine after "to", "onto", or after "on" with a
+verb of putting), and which parts are kept out ("except", "leave", "not", "stays").
+It never plans by itself: what it reads becomes readings for the user to confirm
+(`imr.planners.readings`), and a cross-check of the strict reading before that runs
+alone. An ambiguous description ("the rack" in a cell with two racks) gives one variant
+per machine it may mean, never the first match.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+from imr.errors import InstructionError
+from imr.goals.models import GoalSpec, ProcessGoal, WorkpieceGoal
+from imr.planners.symbolic.function_words import (
+    EXCEPT_WORDS,
+    GOAL_PREPS,
+    LOC_PREPS,
+    NEGATIONS,
+    SOURCE_PREPS,
+)
+from imr.planners.symbolic.lexicon import PROCESS_NOUNS, VERB_FORMS, VERBS, state_word, words
+from imr.planners.symbolic.scenewords import SceneWords, trailing_number
+from imr.planners.symbolic.tokens import Token, sentences, tokenize
+from imr.scene.models import Scene
+from imr.vocabulary import RESULT_STATE, OperationType
+
+T = OperationType.TRANSPORT
+JOINS = frozenset({OperationType.WELD, OperationType.ASSEMBLE})
+#: Where one piece of a sentence ends and the next begins ("polish W1, then W2 to the bin").
+_BREAKS = frozenset({",", ";", ":", "then", "and_then", "after_that", "afterwards", "next"})
+_KEEP = frozenset(
+    words(
+        "leave leaves left skip skipped keep keeps hold holds held stay stays remain "
+        "remains wait waits untouched alone ignore"
+    )
+)
+_LATER = frozenset(words("later tomorrow tomorrows monday next_shift hold"))
+_ALL = frozenset(words("all everything every each whole entire"))
+_REST = frozenset(words("rest others remaining the_rest"))
+_PRONOUNS = frozenset(words("it them they those these both"))
+_GENERIC = frozenset(words("part parts piece pieces workpiece workpieces item items"))
+_PUT = frozenset(
+    words(
+        "put puts place places set sets leave leaves drop drops load loads stage stages "
+        "park parks stack stacks send sends move moves bring brings take takes ship ships "
+        "return go goes end ends stick sticks hang unload transfer deliver"
+    )
+)
+_SKIP = frozenset(words("the a an this that our its their other same straight right back"))
+_WHATEVER = frozenset(words("whatever whatever's what's everything anything all"))
+_ONES = frozenset(words("ones one parts pieces rest others"))
+_PREPS = GOAL_PREPS | LOC_PREPS | SOURCE_PREPS | {"->", "down"}
+_AGAIN = frozenset(words("again rework redo re-do"))
+_PASSIVE = frozenset(words("be been get gets getting got needs need to_be"))
+
+
+@dataclass
+class _Piece:
+    """What one piece of a sentence says."""
+
+    parts: list[str] = field(default_factory=list)
+    excluded: list[str] = field(default_factory=list)
+    processes: list[OperationType] = field(default_factory=list)
+    forbidden: list[OperationType] = field(default_factory=list)
+    dests: list[list[str]] = field(default_factory=list)  # each: the machines it may mean
+    keep: bool = False  # a keeping word: its parts stay out of the job
+    pronoun: bool = False
+
+
+@dataclass
+class Evidence:
+    """What the whole instruction mentions: the cross-check of a strict reading."""
+
+    named: set[str] = field(default_factory=set)  # workpieces named by id
+    kept: set[str] = field(default_factory=set)  # workpieces kept out of the job
+    processes: set[OperationType] = field(default_factory=set)
+    forbidden: set[OperationType] = field(default_factory=set)
+    dests: set[str] = field(default_factory=set)  # machines named by id as destinations
+
+
+class TolerantReader:
+    def __init__(self, scene: Scene) -> None:
+        self.scene = scene
+        self.vocab = SceneWords(scene)
+        self.evidence = Evidence()
+        self._bases = {w.assemble_onto for w in scene.workpieces if w.assemble_onto}
+
+    # -- the whole instruction -----------------------------------------------------------
+
+    def read(self, text: str, limit: int = 3) -> list[GoalSpec]:
+        """Up to `limit` goal specs, one per way of reading its ambiguous descriptions."""
+        pieces = self.pieces(text)
+        ambiguous = [i for i, p in enumerate(pieces) if p.dests and len(p.dests[-1]) > 1]
+        options = [pieces[i].dests[-1] for i in ambiguous]
+        out: list[GoalSpec] = []
+        for pick in itertools.islice(itertools.product(*options), limit * 2):
+            spec = self._compose(pieces, dict(zip(ambiguous, pick, strict=True)))
+            if spec is not None and spec not in out:
+                out.append(spec)
+        return out[:limit]
+
+    def pieces(self, text: str) -> list[_Piece]:
+        try:
+            tokens = tokenize(text, self.scene)
+        except InstructionError:
+            return []
+        out: list[_Piece] = []
+        for sentence in sentences(tokens):
+            current: list[Token] = []
+            for tok in [*sentence, None]:
+                if tok is None or (tok.entity is None and tok.word in _BREAKS):
+                    if current:
+                        self._add(out, self._piece(current, out))
+                    current = []
+                else:
+                    current.append(tok)
+        return out
+
+    @staticmethod
+    def _add(out: list[_Piece], piece: _Piece) -> None:
+        """A piece that only names parts ("G3, G4, G5 -> weld") lends them to the next."""
+        if out and out[-1].parts and not _acts(out[-1]) and not out[-1].excluded:
+            piece.parts = [*out[-1].parts, *(p for p in piece.parts if p not in out[-1].parts)]
+            if piece.pronoun:
+                piece.parts = out[-1].parts
+            out.pop()
+        out.append(piece)
+
+    # -- one piece -----------------------------------------------------------------------
+
+    def _piece(self, toks: list[Token], before: list[_Piece]) -> _Piece:
+        piece = _Piece()
+        said = [t.word if t.entity is None else "" for t in toks]
+        excepting = False
+        for i, tok in enumerate(toks):
+            w = said[i]
+            if w in EXCEPT_WORDS:
+                excepting = True
+                continue
+            if w in _KEEP or w in _LATER:
+                piece.keep = True
+            ids = self._workpieces_at(toks, i, piece, before)
+            if ids:
+                (piece.excluded if excepting else piece.parts).extend(ids)
+                continue
+            machine = self._machine_at(toks, i)
+            if machine:
+                self._place(piece, machine, said[:i], tok.entity is not None, excepting)
+                continue
+            op = self._process(w, said[max(0, i - 3) : i])
+            if op is None:
+                continue
+            prev = said[max(0, i - 3) : i]
+            negated = any(p in NEGATIONS or p in ("skip", "don't", "dont") for p in prev)
+            (piece.forbidden if negated else piece.processes).append(op)
+        if piece.keep and not (piece.processes or piece.forbidden or piece.dests):
+            piece.excluded += piece.parts
+            piece.parts = []
+        self.evidence.kept.update(piece.excluded)
+        self.evidence.processes.update(piece.processes)
+        self.evidence.forbidden.update(piece.forbidden)
+        return piece
+
+    def _place(
+        self, piece: _Piece, machine: list[str], said: list[str], by_id: bool, excepting: bool
+    ) -> None:
+        """A machine named in a piece: where its parts go, where they are, or where a
+        process happens."""
+        prep = next((w for w in reversed(said) if w and w not in _SKIP), "")
+        held = self._held(machine)
+        where = prep in LOC_PREPS or prep in SOURCE_PREPS
+        if where and (piece.keep or any(w in _ONES for w in said[-3:])) and not piece.processes:
+            piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
+            return  # "the ones on the infeed can stay", "leave them on the pallet"
+        if where and (piece.parts or said[-4:]) and any(w in _WHATEVER for w in said[-4:]):
+            piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
+            return  # "whatever is on Buffer 3"
+        if prep in SOURCE_PREPS or (where and piece.parts and set(piece.parts) & held):
+            narrowed = [p for p in piece.parts if p in held]
+            if not excepting:
+                piece.parts = narrowed or piece.parts
+            return
+        if where and any(self.scene.machines_by_id[m].hosts(op) for m in machine for op in
+                         piece.processes):  # fmt: skip
+            return  # "polish W1 on Polish cell 2": where it happens
+        if not any(self.scene.machines_by_id[m].hosts(T) for m in machine):
+            return
+        piece.dests.append(machine)
+        if len(machine) == 1 and by_id:
+            self.evidence.dests.add(machine[0])
+
+    def _workpieces_at(
+        self, toks: list[Token], i: int, piece: _Piece, before: list[_Piece]
+    ) -> list[str]:
+        tok = toks[i]
+        if tok.entity is not None:
+            if tok.entity.kind != "workpiece":
+                return []
+            self.evidence.named.add(tok.entity.id)
+            return self._range(toks, i) or [tok.entity.id]
+        w = tok.word
+        mentioned = [p for b in before for p in b.parts]
+        if w in _REST or (w in ("other", "others") and i + 1 < len(toks)):
+            return [x for x in self.scene.workpieces_by_id if x not in mentioned]
+        if w in _PRONOUNS and not piece.parts:
+            piece.pronoun = True
+            last = next((b.parts for b in reversed(before) if b.parts), [])
+            return list(last)
+        if w in _ALL and (i + 1 >= len(toks) or toks[i + 1].word in _GENERIC):
+            return list(self.scene.workpieces_by_id)
+        if w in _GENERIC and not any(t.word in _ALL for t in toks[max(0, i - 2) : i]):
+            return []
+        if w in _GENERIC:
+            return list(self.scene.workpieces_by_id)
+        if state_word(w) or VERB_FORMS.get(w):
+            return []
+        matches = self.vocab.workpieces_tiered([w])
+        if matches[0] == 2 and matches[1]:
+            return list(matches[1])
+        return []
+
+    def _range(self, toks: list[Token], i: int) -> list[str]:
+        """'BR-1 to BR-4', 'W1-W3': the ids of the series between them."""
+        if i + 2 >= len(toks) or toks[i + 1].word not in ("to", "-", "through", "thru"):
+            return []
+        last = toks[i + 2].entity
+        first = toks[i].entity
+        if first is None or last is None or last.kind != "workpiece":
+            return []
+        a, b = trailing_number(first.id), trailing_number(last.id)
+        if a is None or b is None or a[0] != b[0] or int(a[1]) >= int(b[1]):
+            return []
+        out = []
+        for wp in self.scene.workpieces_by_id:
+            n = trailing_number(wp)
+            if n is not None and n[0] == a[0] and int(a[1]) <= int(n[1]) <= int(b[1]):
+                out.append(wp)
+        return out
+
+    def _machine_at(self, toks: list[Token], i: int) -> list[str]:
+        """The machines a name or a description starting here may mean."""
+        tok = toks[i]
+        if tok.entity is not None:
+            return [tok.entity.id] if tok.entity.kind == "machine" else []
+        lead = toks[i - 1].word if i else ""
+        if i and lead not in _SKIP and lead not in _PREPS:
+            return []
+        if toks[i].word in _SKIP or toks[i].word in _WHATEVER or toks[i].word in _GENERIC:
+            return []
+        words: list[str] = []
+        for t in toks[i:]:
+            if t.entity is not None or (not t.word.isalnum() and "-" not in t.word):
+                break
+            if t.word in EXCEPT_WORDS or t.word in ("and", "then", "with", "for"):
+                break
+            words.append(t.word)
+        for n in range(len(words), 0, -1):
+            if _is_process_word(words[n - 1]):
+                continue  # "a weld", "deburr BR-1": the process, not the "Weld table"
+            level, ids = self.vocab.machines_tiered(words[:n])
+            if ids and level >= 1:
+                if "other" in words[:n] or toks[i - 1].word == "other":
+                    return ids
+                return list(ids)
+        return []
+
+    def _held(self, machines: list[str]) -> set[str]:
+        return {w for w, m in self.scene.initial_location.items() if m in machines}
+
+    def _process(self, w: str, prev: list[str]) -> OperationType | None:
+        base = VERB_FORMS.get(w)
+        if base is not None and VERBS[base] is not T:
+            state = state_word(w)
+            if state is not None and not any(p in _PASSIVE for p in prev[-2:]):
+                return None  # "already polished": a state, not a request
+        elif w not in PROCESS_NOUNS:
+            return None
+        try:
+            return self.vocab.process_of(w)
+        except InstructionError:
+            return None  # "deburr" where it could be two processes: no guess
+
+    # -- goals ---------------------------------------------------------------------------
+
+    def _compose(self, pieces: list[_Piece], pick: dict[int, str]) -> GoalSpec | None:
+        order: list[str] = []
+        processes: dict[str, list[OperationType]] = {}
+        dest: dict[str, str] = {}
+        kept = {p for piece in pieces for p in piece.excluded}
+        named_kept = kept & self.evidence.named
+        last: list[str] = []
+        for index, piece in enumerate(pieces):
+            scope = piece.parts or (last if piece.processes or piece.dests else [])
+            scope = [
+                p for p in scope if p not in kept or (p in piece.parts and p not in named_kept)
+            ]
+            last = scope or last
+            scope = self._joined(scope, piece.processes)
+            for wp in scope:
+                if wp not in order:
+                    order.append(wp)
+                mine = processes.setdefault(wp, [])
+                mine += [op for op in piece.processes if op not in mine]
+                mine[:] = [op for op in mine if op not in piece.forbidden]
+                if piece.dests:
+                    chosen = piece.dests[-1][0] if len(piece.dests[-1]) == 1 else pick.get(index)
+                    if chosen is not None:
+                        dest[wp] = chosen
+        goals = [g for wp in order if (g := self._goal(wp, processes[wp], dest.get(wp)))]
+        goals += [
+            WorkpieceGoal(workpiece=wp, stays=True)
+            for wp in sorted(named_kept)
+            if all(g.workpiece != wp for g in goals)
+        ]
+        if not any(g.processes or g.destination for g in goals):
+            return None
+        return GoalSpec(goals=goals)
+
+    def _joined(self, scope: list[str], ops: list[OperationType]) -> list[str]:
+        """'press the bearing and the seal into hub 2': of the parts named, those that go
+        onto a base named beside them; the base itself receives nothing."""
+        if not JOINS & set(ops):
+            return scope
+        onto = {w: self.scene.workpieces_by_id[w].assemble_onto for w in scope}
+        bases = {w for w in scope if any(b == w for b in onto.values())}
+        if not bases:
+            return scope
+        return [w for w in scope if onto[w] in bases]
+
+    def _goal(self, wp: str, ops: list[OperationType], dest: str | None) -> WorkpieceGoal | None:
+        piece = self.scene.workpieces_by_id[wp]
+        base = piece.assemble_onto
+        kept = [
+            op
+            for op in dict.fromkeys(ops)
+            if not (op in JOINS and base is None and wp in self._bases)  # parts go onto it
+            and any(m.hosts(op) for m in self.scene.machines)
+            and RESULT_STATE[op] not in piece.states
+        ]
+        if dest == self.scene.initial_location.get(wp) and not kept:
+            dest = None
+        if not kept and dest is None:
+            return None
+        return WorkpieceGoal(
+            workpiece=wp,
+            processes=[ProcessGoal(type=op) for op in kept],
+            destination=dest,
+            onto=base if any(op in JOINS for op in kept) else None,
+        )
+
+
+def _acts(piece: _Piece) -> bool:
+    return bool(piece.processes or piece.forbidden or piece.dests or piece.keep)
+
+
+def _is_process_word(word: str) -> bool:
+    base = VERB_FORMS.get(word)
+    return word in PROCESS_NOUNS or (base is not None and VERBS[base] is not T)
