@@ -26,7 +26,7 @@ from imr.goals.wording import wording
 from imr.plan.models import TaskPlan
 from imr.planners.tolerant import Evidence, TolerantReader
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.vocabulary import RESULT_STATE, OperationType
 
 MAX_READINGS = 3
 
@@ -105,9 +105,29 @@ def doubts(scene: Scene, plan: TaskPlan, reader: TolerantReader, text: str) -> l
             for m in sorted(evidence.dests - used)]  # fmt: skip
     out += [f"the instruction says no {op.value}, but the plan does it"
             for op in sorted(done & evidence.forbidden - evidence.processes, key=str)]  # fmt: skip
+    out += _not_done(scene, plan, evidence)
     ends = {frozenset((g.workpiece, g.destination) for g in v.goals) for v in variants}
     if len(ends) > 1 and not agrees(scene, plan, variants):
         out.append("a description fits more than one machine")
+    return out
+
+
+def _not_done(scene: Scene, plan: TaskPlan, evidence: Evidence) -> list[str]:
+    """A part named with a process that the plan does not give it ("L1 and L2 go
+    through deburring", "it just needs its seam welded")."""
+    bases = {w.assemble_onto for w in scene.workpieces if w.assemble_onto}
+    out = []
+    for wp, ops in sorted(evidence.asked.items()):
+        piece = scene.workpieces_by_id[wp]
+        got = {op.type for op in plan.operations_of(wp)}
+        for op in sorted(ops - got, key=lambda o: o.value):
+            joined_base = op in (OperationType.WELD, OperationType.ASSEMBLE) and wp in bases
+            hosted = any(m.hosts(op) for m in scene.machines)
+            if joined_base or not hosted or RESULT_STATE[op] in piece.states:
+                continue
+            if wp in evidence.kept:
+                continue
+            out.append(f"the instruction asks to {op.value} {wp}, but the plan does not")
     return out
 
 

@@ -59,6 +59,7 @@ _SKIP = frozenset(words("the a an this that our its their other same straight ri
 _WHATEVER = frozenset(words("whatever whatever's what's everything anything all"))
 _ONES = frozenset(words("ones one parts pieces rest others"))
 _PREPS = GOAL_PREPS | LOC_PREPS | SOURCE_PREPS | {"->", "down"}
+_NOUN_LEAD = _SKIP | _PREPS
 _AGAIN = frozenset(words("again rework redo re-do"))
 _PASSIVE = frozenset(words("be been get gets getting got needs need to_be"))
 
@@ -85,6 +86,8 @@ class Evidence:
     processes: set[OperationType] = field(default_factory=set)
     forbidden: set[OperationType] = field(default_factory=set)
     dests: set[str] = field(default_factory=set)  # machines named by id as destinations
+    #: processes asked of each workpiece (named by id, or by a pronoun for one so named)
+    asked: dict[str, set[OperationType]] = field(default_factory=dict)
 
 
 class TolerantReader:
@@ -123,6 +126,10 @@ class TolerantReader:
                     current = []
                 else:
                     current.append(tok)
+        for piece in out:
+            for wp in piece.parts:
+                if wp in self.evidence.named and wp not in piece.excluded:
+                    self.evidence.asked.setdefault(wp, set()).update(piece.processes)
         return out
 
     @staticmethod
@@ -152,8 +159,10 @@ class TolerantReader:
             if ids:
                 (piece.excluded if excepting else piece.parts).extend(ids)
                 continue
-            machine = self._machine_at(toks, i)
-            if machine:
+            lead = said[i - 1] if i else ""
+            if tok.entity is not None and _is_process_word(tok.word) and lead not in _NOUN_LEAD:
+                w = tok.word  # a machine called "Weld", used as the verb: "bevel, weld it"
+            elif machine := self._machine_at(toks, i):
                 self._place(piece, machine, said[:i], tok.entity is not None, excepting)
                 continue
             op = self._process(w, said[max(0, i - 3) : i])

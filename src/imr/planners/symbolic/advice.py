@@ -17,7 +17,7 @@ from imr.goals.models import GoalSpec
 from imr.goals.understood import one_line
 from imr.goals.wording import wording
 from imr.planners.base import PlanResult
-from imr.planners.symbolic.lexicon import VERBS
+from imr.planners.symbolic.lexicon import VERB_FORMS, VERBS, singular
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.tokens import sentences, tokenize
 from imr.scene.models import Scene
@@ -34,11 +34,21 @@ def _candidates(scene: Scene) -> dict[str, str]:
     return known
 
 
+def _fold(word: str) -> str:
+    """A word with case and inflection folded: 'Beveling', 'bevels' and 'bevel' are one."""
+    w = word.lower()
+    return VERB_FORMS.get(w, singular(w))
+
+
 def suggestions(scene: Scene, words: tuple[str, ...]) -> list[str]:
+    """Known words near each one not understood; never the word itself in another case
+    or form (it was not understood as that, so suggesting it tells nothing)."""
     known = _candidates(scene)
     out = []
     for word in words:
-        near = difflib.get_close_matches(word.lower(), list(known), n=3, cutoff=0.75)
+        near = difflib.get_close_matches(word.lower(), list(known), n=6, cutoff=0.75)
+        near = list(dict.fromkeys(n for n in near if _fold(n) != _fold(word)))
+        near = [n for i, n in enumerate(near) if _fold(n) not in map(_fold, near[:i])][:3]
         if near:
             shown = " or ".join(f"'{known[n]}'" for n in near)
             out.append(f"'{word}' is not a word I know; did you mean {shown}?")
@@ -83,8 +93,8 @@ def advise(scene: Scene, text: str, error: InstructionError, plan: Plan) -> tupl
         )
         merged = GoalSpec(goals=[g for spec in parts for g in _changed(scene, spec).goals])
         hints.append(f'this wording works for that part: "{wording(scene, merged)}"')
-    elif not any(h.startswith("this wording") for h in hints):
-        example = _example(scene)
+    elif not any(h.startswith("this wording") for h in hints) and error.words:
+        example = _example(scene, text)
         if example:
             hints.append(f'a wording I read, for example: "{example}"')
     return tuple(dict.fromkeys(hints))
@@ -96,14 +106,20 @@ def _changed(scene: Scene, spec: GoalSpec) -> GoalSpec:
     return GoalSpec(goals=kept) if kept else spec
 
 
-def _example(scene: Scene) -> str:
-    """A short instruction in this cell's own names."""
-    wp = scene.workpieces[0].id if scene.workpieces else None
-    hosted = next(
-        (op.value for m in scene.machines for op in m.operations if op.value != "transport"), None
-    )
-    if wp is None:
+def _example(scene: Scene, text: str) -> str:
+    """A short instruction built from what this one names: its parts, its actions and
+    its machines, in the words the reader knows (the cell's first of each otherwise)."""
+    tokens = tokenize(text, scene)
+    named = [t.entity for t in tokens if t.entity is not None]
+    wps = [e.id for e in named if e.kind == "workpiece"] or [w.id for w in scene.workpieces[:1]]
+    if not wps:
         return ""
-    dest = next((m.id for m in scene.machines if m.id != scene.initial_location.get(wp)), None)
-    first = f"{hosted.capitalize()} {wp}" if hosted else f"Move {wp} to {dest}"
-    return f"{first}, then move it to {dest}." if hosted and dest else first + "."
+    wp = wps[0]
+    asked = [VERBS[b] for t in tokens if (b := VERB_FORMS.get(t.word)) and b in VERBS]
+    hosted = [o for m in scene.machines for o in m.operations if o.value != "transport"]
+    op = next((o for o in asked if o in hosted), None) or (hosted[0] if hosted else None)
+    start = scene.initial_location.get(wp)
+    dests = [e.id for e in named if e.kind == "machine" and e.id != start]
+    dest = dests[-1] if dests else next((m.id for m in scene.machines if m.id != start), None)
+    first = f"{op.value.capitalize()} {wp}" if op else f"Move {wp} to {dest}"
+    return f"{first}, then move it to {dest}." if op and dest else first + "."

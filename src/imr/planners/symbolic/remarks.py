@@ -53,7 +53,11 @@ class RemarkParser(ClauseParser):
             return None
         if self.word() in POSSESSIVES or self.word() in DETERMINERS or self.word() in PRONOUNS:
             self.take()  # "its rim polished", "them welded": done to `topic`
-            while self.is_content() and not self._process_participle():
+            while (
+                self.is_content()
+                and not self._process_participle()
+                and not is_base_process(self.word())  # "a weld" beside a "Weld table"
+            ):
                 self.take()
         verbs: list[Verb] = []
         noun = self.tokens[self.pos - 1].word in ("a", "an", "another")  # "wants a lap"

@@ -113,7 +113,7 @@ class WordClasses(Cursor):
             return (
                 "_" not in t.word
                 and verb_form(t.word) in forms
-                and (self.starts_phrase(k + 1) or self.is_prep(k + 1))
+                and (self.starts_phrase(k + 1) or self.is_prep(k + 1) or self._process_in_a_list(k))
             )
         w = self.word(k)
         if verb_form(w) not in forms:
@@ -128,8 +128,8 @@ class WordClasses(Cursor):
         """A process verb that a machine's name also uses ("Weld table"), followed by what
         continues a list of steps (another verb, a comma, an arrow, the end): a verb.
         Alone or before a noun it may name the machine ("the weld table", "Weld: W1")."""
-        w = self.word(k)
-        base = VERB_FORMS.get(w)
+        t = self.tok(k)
+        base = VERB_FORMS.get(t.word) if t is not None else None
         if base is None or VERBS[base] is T:
             return False
         nxt = self.tok(k + 1)
