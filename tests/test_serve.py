@@ -113,6 +113,24 @@ def test_bad_requests_get_one_line(client: TestClient, polishing: dict[str, Any]
     assert client.get("/api/jobs/0123456789abcdef").status_code == 404
 
 
+def test_an_unsure_instruction_comes_back_with_readings_that_run(
+    client: TestClient, polishing: dict[str, Any]
+) -> None:
+    scene = polishing["scene"]
+    unsure = client.post(
+        "/api/understand",
+        json={"scene": scene, "instruction": "W2 wants a polish, then the conveyor belt pls"},
+    ).json()
+    assert unsure["ok"] is False and unsure["readings"], unsure
+    first = unsure["readings"][0]
+    assert first["wording"] and first["lines"]
+    assert [g["workpiece"] for g in first["goals"]] == ["W2"]
+    job = client.post("/api/jobs", json={"scene": scene, "goals": first["goals"]})
+    assert job.status_code == 202
+    state = finished(client, job.json()["job"])
+    assert state["state"] == "done" and state["summary"]["ok"], state
+
+
 def test_understanding_then_a_job_with_an_edited_row(
     client: TestClient, polishing: dict[str, Any]
 ) -> None:

@@ -121,7 +121,10 @@ def _not_done(scene: Scene, plan: TaskPlan, evidence: Evidence) -> list[str]:
         piece = scene.workpieces_by_id[wp]
         got = {op.type for op in plan.operations_of(wp)}
         for op in sorted(ops - got, key=lambda o: o.value):
-            joined_base = op in (OperationType.WELD, OperationType.ASSEMBLE) and wp in bases
+            joins = {OperationType.WELD, OperationType.ASSEMBLE}
+            if op in joins and got & joins:
+                continue  # "join R1 to B1 by welding": either join is the join asked
+            joined_base = op in joins and wp in bases
             hosted = any(m.hosts(op) for m in scene.machines)
             if joined_base or not hosted or RESULT_STATE[op] in piece.states:
                 continue

@@ -27,7 +27,16 @@ from imr.planners.symbolic.function_words import (
     NEGATIONS,
     SOURCE_PREPS,
 )
-from imr.planners.symbolic.lexicon import PROCESS_NOUNS, VERB_FORMS, VERBS, state_word, words
+from imr.planners.symbolic.lexicon import (
+    AMBIGUOUS_PROCESSES,
+    PROCESS_NOUNS,
+    VERB_FORMS,
+    VERBS,
+    singular,
+    state_word,
+    verb_form,
+    words,
+)
 from imr.planners.symbolic.scenewords import SceneWords, trailing_number
 from imr.planners.symbolic.tokens import Token, sentences, tokenize
 from imr.scene.models import Scene
@@ -60,6 +69,7 @@ _WHATEVER = frozenset(words("whatever whatever's what's everything anything all"
 _ONES = frozenset(words("ones one parts pieces rest others"))
 _PREPS = GOAL_PREPS | LOC_PREPS | SOURCE_PREPS | {"->", "down"}
 _NOUN_LEAD = _SKIP | _PREPS
+_STEP_WORDS = frozenset(words("first then also before after afterwards please do make don't dont"))
 _AGAIN = frozenset(words("again rework redo re-do"))
 _PASSIVE = frozenset(words("be been get gets getting got needs need to_be"))
 
@@ -74,6 +84,8 @@ class _Piece:
     forbidden: list[OperationType] = field(default_factory=list)
     dests: list[list[str]] = field(default_factory=list)  # each: the machines it may mean
     keep: bool = False  # a keeping word: its parts stay out of the job
+    by_id: list[str] = field(default_factory=list)  # parts named by their id
+    unsure: list[OperationType] = field(default_factory=list)  # from words of two meanings
     pronoun: bool = False
 
 
@@ -120,17 +132,34 @@ class TolerantReader:
         for sentence in sentences(tokens):
             current: list[Token] = []
             for tok in [*sentence, None]:
-                if tok is None or (tok.entity is None and tok.word in _BREAKS):
+                if (
+                    tok is None
+                    or (tok.entity is None and tok.word in _BREAKS)
+                    or (self._next_step(sentence, tok, current))
+                ):
                     if current:
                         self._add(out, self._piece(current, out))
                     current = []
                 else:
                     current.append(tok)
         for piece in out:
-            for wp in piece.parts:
+            for wp in self._joined(piece.parts, piece.processes):
                 if wp in self.evidence.named and wp not in piece.excluded:
-                    self.evidence.asked.setdefault(wp, set()).update(piece.processes)
+                    asked = set(piece.processes) - set(piece.unsure)
+                    self.evidence.asked.setdefault(wp, set()).update(asked)
         return out
+
+    @staticmethod
+    def _next_step(sentence: list[Token], tok: Token, current: list[Token]) -> bool:
+        """'Polish W1 and bevel W2': 'and' before a verb, once a part is named, starts
+        the next step (not so in 'deburr and weld all brackets')."""
+        if tok.entity is not None or tok.word not in ("and", "&"):
+            return False
+        at = sentence.index(tok)
+        nxt = sentence[at + 1] if at + 1 < len(sentence) else None
+        if nxt is None or nxt.entity is not None or verb_form(nxt.word) != "base":
+            return False
+        return any(t.entity is not None and t.entity.kind == "workpiece" for t in current)
 
     @staticmethod
     def _add(out: list[_Piece], piece: _Piece) -> None:
@@ -150,7 +179,7 @@ class TolerantReader:
         excepting = False
         for i, tok in enumerate(toks):
             w = said[i]
-            if w in EXCEPT_WORDS:
+            if w in EXCEPT_WORDS and not self._connective(toks, i):
                 excepting = True
                 continue
             if w in _KEEP or w in _LATER:
@@ -171,6 +200,8 @@ class TolerantReader:
             prev = said[max(0, i - 3) : i]
             negated = any(p in NEGATIONS or p in ("skip", "don't", "dont") for p in prev)
             (piece.forbidden if negated else piece.processes).append(op)
+            if self._two_meanings(w):
+                piece.unsure.append(op)
         if piece.keep and not (piece.processes or piece.forbidden or piece.dests):
             piece.excluded += piece.parts
             piece.parts = []
@@ -178,6 +209,14 @@ class TolerantReader:
         self.evidence.processes.update(piece.processes)
         self.evidence.forbidden.update(piece.forbidden)
         return piece
+
+    @staticmethod
+    def _connective(toks: list[Token], i: int) -> bool:
+        """'..., but first polish them': 'but' joining two steps, not an exception."""
+        nxt = toks[i + 1] if i + 1 < len(toks) else None
+        if toks[i].word != "but" or nxt is None or nxt.entity is not None:
+            return False
+        return nxt.word in _STEP_WORDS or verb_form(nxt.word) == "base"
 
     def _place(
         self, piece: _Piece, machine: list[str], said: list[str], by_id: bool, excepting: bool
@@ -194,7 +233,7 @@ class TolerantReader:
             piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
             return  # "whatever is on Buffer 3"
         if prep in SOURCE_PREPS or (where and piece.parts and set(piece.parts) & held):
-            narrowed = [p for p in piece.parts if p in held]
+            narrowed = [p for p in piece.parts if p in held or p in piece.by_id]
             if not excepting:
                 piece.parts = narrowed or piece.parts
             return
@@ -215,12 +254,17 @@ class TolerantReader:
             if tok.entity.kind != "workpiece":
                 return []
             self.evidence.named.add(tok.entity.id)
+            piece.by_id.append(tok.entity.id)
             return self._range(toks, i) or [tok.entity.id]
         w = tok.word
         mentioned = [p for b in before for p in b.parts]
         if w in _REST or (w in ("other", "others") and i + 1 < len(toks)):
             return [x for x in self.scene.workpieces_by_id if x not in mentioned]
-        if w in _PRONOUNS and not piece.parts:
+        nxt_word = toks[i + 1].word if i + 1 < len(toks) else ""
+        quantifier = w in ("both", "these", "those") and bool(
+            self.vocab.workpieces_tiered([nxt_word])[1] or nxt_word in _GENERIC
+        )  # "both flanges": the flanges, not the parts just named
+        if w in _PRONOUNS and not piece.parts and not quantifier:
             piece.pronoun = True
             last = next((b.parts for b in reversed(before) if b.parts), [])
             return list(last)
@@ -232,10 +276,16 @@ class TolerantReader:
             return list(self.scene.workpieces_by_id)
         if state_word(w) or VERB_FORMS.get(w):
             return []
-        matches = self.vocab.workpieces_tiered([w])
-        if matches[0] == 2 and matches[1]:
-            return list(matches[1])
-        return []
+        nxt = toks[i + 1] if i + 1 < len(toks) else None
+        if nxt is not None and nxt.entity is not None and nxt.entity.kind == "workpiece":
+            return []  # "bracket L1", "housings A1 and A2": the type names the ids after it
+        level, ids = self.vocab.workpieces_tiered([w])
+        if level != 2 or not ids:
+            return []
+        quantified = any(t.word in _ALL | _PRONOUNS for t in toks[max(0, i - 3) : i])
+        if singular(w) == w and len(ids) > 1 and not quantified:
+            return []  # "the housing" where there are several: which one is not said
+        return list(ids)
 
     def _range(self, toks: list[Token], i: int) -> list[str]:
         """'BR-1 to BR-4', 'W1-W3': the ids of the series between them."""
@@ -276,11 +326,21 @@ class TolerantReader:
             if _is_process_word(words[n - 1]):
                 continue  # "a weld", "deburr BR-1": the process, not the "Weld table"
             level, ids = self.vocab.machines_tiered(words[:n])
+            indefinite = (
+                toks[i - 1].word in ("a", "an", "any") or singular(words[n - 1]) != words[n - 1]
+            )
+            if ids and level >= 1 and len(ids) > 1 and indefinite:
+                return []  # "to a fixture", "the assembly fixtures": any of them will do
             if ids and level >= 1:
                 if "other" in words[:n] or toks[i - 1].word == "other":
                     return ids
                 return list(ids)
         return []
+
+    def _two_meanings(self, word: str) -> bool:
+        """'deburr' in a cell that can both bevel and polish."""
+        options = AMBIGUOUS_PROCESSES.get(VERB_FORMS.get(word, word), ())
+        return sum(any(m.hosts(o) for m in self.scene.machines) for o in options) > 1
 
     def _held(self, machines: list[str]) -> set[str]:
         return {w for w, m in self.scene.initial_location.items() if m in machines}

@@ -36,6 +36,7 @@ from imr import examples
 from imr.errors import ImrError, InputError
 from imr.goals import describe, parse_goals
 from imr.goals.check import goal_problems
+from imr.goals.models import GoalSpec
 from imr.llm import LLM
 from imr.pipeline import RunOptions
 from imr.planners import get_planner
@@ -60,6 +61,20 @@ class BadRequest(Exception):
     def __init__(self, message: str, status: int = 400) -> None:
         super().__init__(message)
         self.status = status
+
+
+def goal_rows(spec: GoalSpec) -> list[dict[str, Any]]:
+    """A goal spec as the page's editable rows."""
+    return [
+        {
+            "workpiece": g.workpiece,
+            "processes": [p.type.value for p in g.processes],
+            "destination": g.destination,
+            "stays": g.stays,
+            "onto": g.onto,
+        }
+        for g in spec.goals
+    ]
 
 
 def error(message: str, status: int = 400) -> JSONResponse:
@@ -199,20 +214,22 @@ def create_app(
         except ImrError as exc:
             hints = list(getattr(exc, "hints", ()))
             lines = exc.lines() if isinstance(exc, InputError) else [str(exc)]
-            return ok({"ok": False, "error": " ".join("; ".join(lines).split()), "hints": hints})
+            readings = [
+                {
+                    "wording": r.wording,
+                    "unused": list(r.unused),
+                    "goals": goal_rows(r.goals),
+                    "lines": describe(scene, r.goals),
+                }
+                for r in getattr(exc, "readings", ())
+            ]
+            error = " ".join("; ".join(lines).split())
+            return ok({"ok": False, "error": error, "hints": hints, "readings": readings})
         if planned.goals is None:
             return ok({"ok": False, "error": "the planner stated no goals", "hints": []})
-        rows = [
-            {
-                "workpiece": g.workpiece,
-                "processes": [p.type.value for p in g.processes],
-                "destination": g.destination,
-                "stays": g.stays,
-                "onto": g.onto,
-            }
-            for g in planned.goals.goals
-        ]
-        return ok({"ok": True, "goals": rows, "lines": describe(scene, planned.goals)})
+        return ok(
+            {"ok": True, "goals": goal_rows(planned.goals), "lines": describe(scene, planned.goals)}
+        )
 
     async def submit(request: Request) -> Response:
         data = await body_json(request)

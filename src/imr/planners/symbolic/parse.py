@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from imr.errors import InstructionError
 from imr.planners.symbolic.clauses import Order
+from imr.planners.symbolic.constructions import CONSTRUCTIONS, Sentence
 from imr.planners.symbolic.function_words import (
     ADVERBS,
     EXCEPT_WORDS,
@@ -42,7 +43,6 @@ from imr.planners.symbolic.function_words import (
 )
 from imr.planners.symbolic.lexicon import (
     PROCESS_NOUNS,
-    VERB_PREFIXES,
     is_past_participle,
 )
 from imr.planners.symbolic.scenewords import SceneWords
@@ -53,16 +53,17 @@ from imr.planners.symbolic.tokens import sentences, tokenize
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
 
-_MANNERS = VERB_PREFIXES | frozenset({"quick", "light", "final", "good", "proper"})
 _SUBJECT_MODALS = MODALS | frozenset({"can", "may", "could", "might", "would", "'ll"})
 _CAUSATIVES = frozenset({"use", "have", "let", "get", "make", "ask", "tell", "instruct"})
 
 
 class _SentenceParser(ShopFloorParser):
     _stuck = -1  # where the last round of the sentence loop began
+    read_by: list[str]  # the constructions that read this sentence's steps
     robots: list[Phrase]
 
     def parse(self, out: Order, forbidden: list[OperationType]) -> None:
+        self.read_by = []
         polite_ing = self.word() == "would_you_mind"  # "would you mind moving W1 ..."
         self._skip_markers()
         if self._forbidden(forbidden):
@@ -87,75 +88,17 @@ class _SentenceParser(ShopFloorParser):
         elif (heading := self._heading()) is not None:
             out.add(heading, before_last=before)
             before = False
-        robots = self.robots
-        fresh = mode != "needs"
+        sentence = Sentence(out, forms, topic, topic_preps, self.robots, before, mode != "needs")
         while not self.at_end():
             save = self.pos
             if save == self._stuck:
-                raise self.fail()  # no rule moved on from here
+                raise self.fail()  # no construction moved on from here
             self._stuck = save
-            before = self._connectives() or before
-            fresh = fresh or self.pos > save or self.pos == start
+            sentence.before = self._connectives() or sentence.before
+            sentence.fresh = sentence.fresh or self.pos > save or self.pos == start
             if self.at_end():
                 break
-            if self.word() in SUBORDINATORS:
-                self._prefixed(out, forms, topic, topic_preps)
-                before, fresh = False, False
-                continue
-            again = self.repeat()
-            if again is not None:
-                out.add(again, before_last=before)
-                before, fresh = False, False
-                continue
-            if self.word() == "->" and self.is_verb(1, forms):  # "bevel -> seam weld"
-                self.take()
-                continue
-            if self._step_extras() or self._claim():
-                continue
-            subject = self._subject_pronoun()  # "..., then they go on the belt"
-            if subject is not None:
-                clause = self.clause(("base", "third"), topic, topic_preps)
-                clause.objects = clause.objects or [subject]
-                out.add(clause, before_last=before)
-                before, fresh = False, False
-                self._trailing_subordinates(out, clause)
-                continue
-            shop = (
-                self._not_processed()
-                or self._kept_object()
-                or self._give()
-                or self._causative()
-                or self._nothing_else()
-                or self._declarative()
-                or self._bare_move()
-            )
-            if shop is not None:
-                shop.topic, shop.topic_preps = topic, list(topic_preps)
-                out.add(shop, before_last=before and not shop.remark)
-                before, fresh = False, False
-                if shop.verbs:
-                    self._trailing_subordinates(out, shop)
-                continue
-            clause_forms = forms
-            if self.word() in _MANNERS and self.is_verb(1, clause_forms):
-                manner = self.take().word  # "fine polish", "quick grind": a manner
-                self.manner = manner if manner in VERB_PREFIXES else None
-            if self.word() == "to" and (self.is_verb(1) or self.word(1) == "be"):
-                self.take()
-                if self.word() == "be":
-                    self.take()
-                    clause_forms = ("past",)
-            if not self.is_verb(forms=clause_forms):
-                raise self.fail(verb=fresh)
-            clause = self.clause(clause_forms, topic, topic_preps)
-            clause.robots = robots
-            first = self._first
-            # "... first": before the clause just read, also one of an earlier sentence
-            out.add(clause, before_last=before or (first and bool(out.clauses)))
-            before, fresh = False, False
-            self._trailing_subordinates(out, clause)
-            while self._gap(out, clause):
-                self._trailing_subordinates(out, out.clauses[-1])
+            self.read_by.append(next(c.name for c in CONSTRUCTIONS if c.read(self, sentence)))
 
     def _skip_markers(self) -> None:
         if self.word().isdigit() and not self.starts_phrase(1) and self.is_verb(1):
@@ -281,13 +224,15 @@ def parse(text: str, scene: Scene, vocab: SceneWords) -> Parsed:
     spans: list[tuple[int, int]] = []
     notes: list[str] = []
     forbidden: list[OperationType] = []
+    read_by: list[str] = []
     for index, sentence in enumerate(sentences(tokens)):
         spans.append((sentence[0].start, sentence[-1].end))
         parser = _SentenceParser(text, sentence, index, vocab)
         parser.parse(out, forbidden)
         notes += parser.notes
+        read_by += parser.read_by
     if all(c.remark and not c.stays for c in out.clauses):
         raise InstructionError(
             "the instruction has no action: say what to do with which workpieces"
         )
-    return Parsed(text, out.clauses, out.order, spans, notes, forbidden)
+    return Parsed(text, out.clauses, out.order, spans, notes, forbidden, read_by)

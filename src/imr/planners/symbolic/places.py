@@ -83,7 +83,7 @@ class PlaceReader:
                 out.dest, out.one = ids, one
             elif moves and pp.role == "loc":
                 unplaced.append((pp, ids, one))
-            elif processes and (pp.role == "goal" or (pp.role == "loc" and self._empty(ids))):
+            elif processes and (pp.role == "goal" or (pp.word == "at" and self._empty(ids))):
                 raise InstructionError(
                     f"{_names(ids)} in {ref.where} does not host {processes[-1].value}; "
                     f"machines that do: {self._hosts_of(processes[-1])}"

@@ -100,6 +100,8 @@ class Parsed:
     notes: list[str] = field(default_factory=list)  # words read as remarks, and so on
     #: processes the instruction says not to do at all: "No welding today."
     forbidden: list[OperationType] = field(default_factory=list)
+    #: the constructions that read each step, in the order read (`constructions`)
+    read_by: list[str] = field(default_factory=list)
 
 
 def quoted(text: str, start: int, end: int) -> str:

@@ -170,6 +170,7 @@ async function submitScene(scene) {
     // Goals of an earlier scene no longer apply.
     clear($("goal-rows"));
     clear($("understood-lines"));
+    showReadings([]);
     showError($("understand-error"), "");
     showError($("goals-error"), "");
     return;
@@ -208,7 +209,13 @@ async function understand() {
     const data = res.data || {};
     if (data.ok === true) {
       renderGoals(data.goals || [], data.lines || []);
+      showReadings([]);
+    } else if (data.readings && data.readings.length) {
+      // Unsure: reading 1 goes into the rows, the others are one click away.
+      renderGoals(data.readings[0].goals, data.readings[0].lines);
+      showReadings(data.readings);
     } else {
+      showReadings([]);
       showError(errorBox, errorLine(res), data.hints || []);
     }
   } catch (err) {
@@ -219,6 +226,39 @@ async function understand() {
 }
 
 /* ---------- 3. What was understood ---------- */
+
+// The readings of an unsure instruction: a plain note, and a button per reading that
+// puts it into the rows (reading 1 is there already).
+function showReadings(readings) {
+  const box = $("readings");
+  clear(box);
+  box.hidden = readings.length === 0;
+  if (!readings.length) return;
+  box.append(
+    el("p", {
+      className: "note",
+      textContent:
+        "This reading needs checking: the instruction could be read more than one way. " +
+        "Check the rows below before running, or pick another reading.",
+    }),
+  );
+  readings.forEach((reading, index) => {
+    const unused = reading.unused.length ? ` (not used: ${reading.unused.join(", ")})` : "";
+    const button = el("button", {
+      type: "button",
+      className: "reading",
+      textContent: `${index + 1}. ${reading.wording}${unused}`,
+    });
+    button.setAttribute("aria-pressed", index === 0 ? "true" : "false");
+    button.addEventListener("click", () => {
+      renderGoals(reading.goals, reading.lines);
+      for (const other of box.querySelectorAll("button.reading")) {
+        other.setAttribute("aria-pressed", other === button ? "true" : "false");
+      }
+    });
+    box.append(button);
+  });
+}
 
 function renderGoals(goals, lines) {
   const list = $("understood-lines");
