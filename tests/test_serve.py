@@ -296,3 +296,29 @@ def _check_not_blank(path: Path) -> None:
     assert len(colours) > 50, f"the screenshot {path} is (nearly) blank"
     biggest = max(count for count, _ in colours)
     assert biggest < 0.95 * sum(count for count, _ in colours), "one colour fills the page"
+
+
+def test_the_page_prefills_reading_1_of_an_unsure_instruction_and_switches_readings(
+    browser: Any, server: str, tmp_path: Path
+) -> None:
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    errors: list[str] = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.goto(server + "/")
+    page.wait_for_selector("#example-select option[value='polishing']", state="attached")
+    page.select_option("#example-select", "polishing")
+    page.click("#load-example")
+    page.wait_for_selector("#cell svg")
+    page.fill("#instruction", "W2 wants a polish, then the conveyor belt pls")
+    page.click("#understand")
+    page.wait_for_selector("#readings button.reading")
+    assert "needs checking" in page.inner_text("#readings")
+    rows = page.locator("#goal-rows .goal-row")
+    assert [rows.nth(i).get_attribute("data-workpiece") for i in range(rows.count())] == ["W2"]
+    assert page.inner_text("#understand-error").strip() == ""
+    shot = tmp_path / "readings.png"
+    page.screenshot(path=str(shot), full_page=False)
+    if os.environ.get("IMR_SCREENSHOT_DIR"):
+        page.screenshot(path=os.path.join(os.environ["IMR_SCREENSHOT_DIR"], "readings.png"))
+    assert shot.stat().st_size > 10_000
+    assert errors == []

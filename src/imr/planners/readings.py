@@ -144,12 +144,14 @@ def propose(
     tolerant reader's, and the merged goals of the sentences that plan alone."""
     reader = TolerantReader(scene)
     candidates = [(spec, "strict") for spec in first or []]
-    candidates += [(spec, "tolerant") for spec in reader.read(text)]
-    if sentences is not None:
-        parts = sentences()
-        if parts:
-            merged = GoalSpec(goals=[g for spec in parts for g in changed(spec).goals])
-            candidates.append((merged, "sentences"))
+    tolerant = reader.read(text)
+    parts = sentences() if sentences is not None else []
+    if parts and tolerant:  # the sentences the strict reader plans, the rest as tolerated
+        candidates.append((_merge(tolerant[0], parts), "sentences and tolerant"))
+    candidates += [(spec, "tolerant") for spec in tolerant]
+    if parts:
+        merged = GoalSpec(goals=[g for spec in parts for g in changed(spec).goals])
+        candidates.append((merged, "sentences"))
     seen: list[Outcome] = []
     readings: list[tuple[int, int, Reading]] = []
     for order, (spec, source) in enumerate(candidates):
@@ -167,6 +169,14 @@ def propose(
         readings.append((rank, order, reading))
     readings.sort(key=lambda r: (r[0], r[1]))
     return [r for _, _, r in readings[:MAX_READINGS]]
+
+
+def _merge(tolerant: GoalSpec, strict: list[GoalSpec]) -> GoalSpec:
+    """The tolerant reading with each workpiece that a strictly read sentence names
+    taking that sentence's goal instead."""
+    exact = {g.workpiece: g for spec in strict for g in changed(spec).goals}
+    goals = [exact.pop(g.workpiece, g) for g in tolerant.goals]
+    return GoalSpec(goals=[*goals, *exact.values()])
 
 
 def _unused(scene: Scene, spec: GoalSpec, evidence: Evidence) -> tuple[str, ...]:

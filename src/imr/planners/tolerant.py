@@ -38,7 +38,7 @@ from imr.planners.symbolic.lexicon import (
     words,
 )
 from imr.planners.symbolic.scenewords import SceneWords, trailing_number
-from imr.planners.symbolic.tokens import Token, sentences, tokenize
+from imr.planners.symbolic.tokens import Token, sentences, split_words, tokenize
 from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
@@ -64,12 +64,17 @@ _PUT = frozenset(
         "return go goes end ends stick sticks hang unload transfer deliver"
     )
 )
-_SKIP = frozenset(words("the a an this that our its their other same straight right back"))
+_SKIP = frozenset(words("the a an this that our its their other same straight back"))
 _WHATEVER = frozenset(words("whatever whatever's what's everything anything all"))
 _ONES = frozenset(words("ones one parts pieces rest others"))
 _PREPS = GOAL_PREPS | LOC_PREPS | SOURCE_PREPS | {"->", "down"}
 _NOUN_LEAD = _SKIP | _PREPS
-_STEP_WORDS = frozenset(words("first then also before after afterwards please do make don't dont"))
+_STEP_WORDS = frozenset(
+    words("first then also before after afterwards please do make don't dont it they them")
+)
+#: Verbs that send a part to where rejects go: "L4 - scrap", "reject it".
+_SCRAP = frozenset(words("scrap scrapped reject rejected"))
+_LIKEWISE = frozenset(words("likewise same ditto too"))
 _AGAIN = frozenset(words("again rework redo re-do"))
 _PASSIVE = frozenset(words("be been get gets getting got needs need to_be"))
 
@@ -87,6 +92,7 @@ class _Piece:
     by_id: list[str] = field(default_factory=list)  # parts named by their id
     unsure: list[OperationType] = field(default_factory=list)  # from words of two meanings
     pronoun: bool = False
+    again: bool = False  # "likewise", "the same for ...": the last step's processes
 
 
 @dataclass
@@ -108,6 +114,8 @@ class TolerantReader:
         self.vocab = SceneWords(scene)
         self.evidence = Evidence()
         self._bases = {w.assemble_onto for w in scene.workpieces if w.assemble_onto}
+        self._besides: frozenset[OperationType] = frozenset()
+        self._type_words = {x for w in scene.workpieces for x in split_words(w.type)}
 
     # -- the whole instruction -----------------------------------------------------------
 
@@ -130,6 +138,14 @@ class TolerantReader:
             return []
         out: list[_Piece] = []
         for sentence in sentences(tokens):
+            self._besides = frozenset(
+                VERBS[b]
+                for t in sentence
+                if t.entity is None
+                and (b := VERB_FORMS.get(t.word)) is not None
+                and b not in AMBIGUOUS_PROCESSES
+                and VERBS[b] is not T
+            )  # "deburr and polish": the deburring is not the polish
             current: list[Token] = []
             for tok in [*sentence, None]:
                 if (
@@ -184,6 +200,8 @@ class TolerantReader:
                 continue
             if w in _KEEP or w in _LATER:
                 piece.keep = True
+            if w in _LIKEWISE:
+                piece.again = True
             ids = self._workpieces_at(toks, i, piece, before)
             if ids:
                 (piece.excluded if excepting else piece.parts).extend(ids)
@@ -192,8 +210,16 @@ class TolerantReader:
             if tok.entity is not None and _is_process_word(tok.word) and lead not in _NOUN_LEAD:
                 w = tok.word  # a machine called "Weld", used as the verb: "bevel, weld it"
             elif machine := self._machine_at(toks, i):
-                self._place(piece, machine, said[:i], tok.entity is not None, excepting)
+                self._place(piece, machine, said[:i], tok.entity is not None, excepting, before)
                 continue
+            if w in _SCRAP and not any(tok.entity for tok in toks[i + 1 : i + 2]):
+                rejects = self._rejects()
+                if rejects and not piece.dests:
+                    piece.dests.append(rejects)
+                continue
+            compound = i + 1 < len(toks) and toks[i + 1].word in self._type_words
+            if w in self._type_words and compound:
+                continue  # "the mounting brackets": part of a type, not a process
             op = self._process(w, said[max(0, i - 3) : i])
             if op is None:
                 continue
@@ -218,14 +244,36 @@ class TolerantReader:
             return False
         return nxt.word in _STEP_WORDS or verb_form(nxt.word) == "base"
 
+    @staticmethod
+    def _worked_on(parts: list[str], before: list[_Piece]) -> bool:
+        return any(set(parts) & set(b.parts) and (b.processes or b.dests) for b in before)
+
     def _place(
-        self, piece: _Piece, machine: list[str], said: list[str], by_id: bool, excepting: bool
+        self,
+        piece: _Piece,
+        machine: list[str],
+        said: list[str],
+        by_id: bool,
+        excepting: bool,
+        before: list[_Piece],
     ) -> None:
         """A machine named in a piece: where its parts go, where they are, or where a
         process happens."""
         prep = next((w for w in reversed(said) if w and w not in _SKIP), "")
         held = self._held(machine)
+        at = len(said) - 1 - said[::-1].index(prep) if prep in said else -1
+        if at > 0 and said[at - 1] in ("not", "never") and prep in _PREPS:
+            return  # "not on the conveyor": where it does not go
+        if prep in _KEEP or prep in ("touch", "clear"):  # "leave pallet 1 alone"
+            piece.keep = True
+            piece.excluded += sorted(held, key=list(self.scene.workpieces_by_id).index)
+            return
         where = prep in LOC_PREPS or prep in SOURCE_PREPS
+        if where and piece.keep and piece.pronoun and self._worked_on(piece.parts, before):
+            done = {op for b in before if set(b.parts) & set(piece.parts) for op in b.processes}
+            there = [m for m in machine if any(self.scene.machines_by_id[m].hosts(o) for o in done)]
+            piece.dests.append(there or machine)  # "polish W1 ... leave it on the table"
+            return
         if where and (piece.keep or any(w in _ONES for w in said[-3:])) and not piece.processes:
             piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
             return  # "the ones on the infeed can stay", "leave them on the pallet"
@@ -266,7 +314,9 @@ class TolerantReader:
         )  # "both flanges": the flanges, not the parts just named
         if w in _PRONOUNS and not piece.parts and not quantifier:
             piece.pronoun = True
-            last = next((b.parts for b in reversed(before) if b.parts), [])
+            last = next(
+                (b.parts or b.excluded for b in reversed(before) if b.parts or b.excluded), []
+            )
             return list(last)
         if w in _ALL and (i + 1 >= len(toks) or toks[i + 1].word in _GENERIC):
             return list(self.scene.workpieces_by_id)
@@ -282,6 +332,8 @@ class TolerantReader:
         level, ids = self.vocab.workpieces_tiered([w])
         if level != 2 or not ids:
             return []
+        if any(t.word in ("other", "others", "rest", "remaining") for t in toks[max(0, i - 3) : i]):
+            return [x for x in ids if x not in mentioned]  # "the other two shells"
         quantified = any(t.word in _ALL | _PRONOUNS for t in toks[max(0, i - 3) : i])
         if singular(w) == w and len(ids) > 1 and not quantified:
             return []  # "the housing" where there are several: which one is not said
@@ -311,7 +363,7 @@ class TolerantReader:
         if tok.entity is not None:
             return [tok.entity.id] if tok.entity.kind == "machine" else []
         lead = toks[i - 1].word if i else ""
-        if i and lead not in _SKIP and lead not in _PREPS:
+        if i and lead not in _SKIP and lead not in _PREPS and lead not in ("and", "-"):
             return []
         if toks[i].word in _SKIP or toks[i].word in _WHATEVER or toks[i].word in _GENERIC:
             return []
@@ -337,6 +389,14 @@ class TolerantReader:
                 return list(ids)
         return []
 
+    def _rejects(self) -> list[str]:
+        """Where rejects go: the machines named for scrap or rejects."""
+        return [
+            m.id
+            for m in self.scene.machines
+            if {"scrap", "reject", "rejects", "quarantine"} & set(m.id.lower().split())
+        ]
+
     def _two_meanings(self, word: str) -> bool:
         """'deburr' in a cell that can both bevel and polish."""
         options = AMBIGUOUS_PROCESSES.get(VERB_FORMS.get(word, word), ())
@@ -354,7 +414,7 @@ class TolerantReader:
         elif w not in PROCESS_NOUNS:
             return None
         try:
-            return self.vocab.process_of(w)
+            return self.vocab.process_of(w, self._besides)
         except InstructionError:
             return None  # "deburr" where it could be two processes: no guess
 
@@ -367,12 +427,23 @@ class TolerantReader:
         kept = {p for piece in pieces for p in piece.excluded}
         named_kept = kept & self.evidence.named
         last: list[str] = []
+        previous: list[OperationType] = []
         for index, piece in enumerate(pieces):
-            scope = piece.parts or (last if piece.processes or piece.dests else [])
+            if (
+                piece.parts
+                and all(p in self._bases for p in piece.parts)
+                and (JOINS & set(piece.processes))
+            ):
+                scope = [*last, *piece.parts]  # "..., screw onto Housing 1": the part before
+            else:
+                scope = piece.parts or (last if piece.processes or piece.dests else [])
+            if piece.again and not piece.processes:
+                piece.processes = list(previous)  # "K2 likewise", "same again for K2"
             scope = [
                 p for p in scope if p not in kept or (p in piece.parts and p not in named_kept)
             ]
             last = scope or last
+            previous = piece.processes or previous
             scope = self._joined(scope, piece.processes)
             for wp in scope:
                 if wp not in order:
