@@ -16,6 +16,7 @@ per machine it may mean, never the first match.
 from __future__ import annotations
 
 import itertools
+import re
 from dataclasses import dataclass, field
 
 from imr.errors import InstructionError
@@ -43,6 +44,7 @@ from imr.scene.models import Scene
 from imr.vocabulary import RESULT_STATE, OperationType
 
 T = OperationType.TRANSPORT
+_LETTERS = re.compile(r"[\W_\d]+")
 JOINS = frozenset({OperationType.WELD, OperationType.ASSEMBLE})
 #: Where one piece of a sentence ends and the next begins ("polish W1, then W2 to the bin").
 _BREAKS = frozenset({",", ";", ":", "then", "and_then", "after_that", "afterwards", "next"})
@@ -75,8 +77,9 @@ _STEP_WORDS = frozenset(
 #: Verbs that send a part to where rejects go: "L4 - scrap", "reject it".
 _SCRAP = frozenset(words("scrap scrapped reject rejected"))
 _LIKEWISE = frozenset(words("likewise same ditto too"))
+_ONTO = frozenset(words("onto on_to into in_to on in to"))
 _AGAIN = frozenset(words("again rework redo re-do"))
-_PASSIVE = frozenset(words("be been get gets getting got needs need to_be"))
+_PASSIVE = frozenset(words("be been being get gets getting got needs need to_be"))
 
 
 @dataclass
@@ -93,6 +96,8 @@ class _Piece:
     unsure: list[OperationType] = field(default_factory=list)  # from words of two meanings
     pronoun: bool = False
     again: bool = False  # "likewise", "the same for ...": the last step's processes
+    targets: list[str] = field(default_factory=list)  # bases parts go onto ("on the frame")
+    except_done: bool = False  # "except the one already done": those with the state
 
 
 @dataclass
@@ -154,7 +159,12 @@ class TolerantReader:
                     or (self._next_step(sentence, tok, current))
                 ):
                     if current:
-                        self._add(out, self._piece(current, out))
+                        piece = self._piece(current, out)
+                        verbless = not any(VERB_FORMS.get(t.word) for t in current)
+                        if current[0].word == "and" and out and out[-1].keep and verbless:
+                            piece.excluded += piece.parts  # "leave A in the tray, and B on ..."
+                            piece.parts, piece.dests, piece.keep = [], [], True
+                        self._add(out, piece)
                     current = []
                 else:
                     current.append(tok)
@@ -204,8 +214,16 @@ class TolerantReader:
                 piece.again = True
             ids = self._workpieces_at(toks, i, piece, before)
             if ids:
-                (piece.excluded if excepting else piece.parts).extend(ids)
+                lead_prep = next((x for x in reversed(said[:i]) if x and x not in _SKIP), "")
+                if lead_prep in _ONTO and all(x in self._bases for x in ids):
+                    piece.targets.extend(ids)  # "goes on the frame": where parts are joined
+                elif excepting:
+                    piece.excluded.extend(ids)
+                else:
+                    piece.parts.extend(ids)
                 continue
+            if excepting and (w == "already" or state_word(w)):
+                piece.except_done = True  # "except the one that was already done"
             lead = said[i - 1] if i else ""
             if tok.entity is not None and _is_process_word(tok.word) and lead not in _NOUN_LEAD:
                 w = tok.word  # a machine called "Weld", used as the verb: "bevel, weld it"
@@ -228,9 +246,17 @@ class TolerantReader:
             (piece.forbidden if negated else piece.processes).append(op)
             if self._two_meanings(w):
                 piece.unsure.append(op)
+        self._implied_join(toks, piece)
+        if piece.except_done:
+            done = [p for p in piece.parts if self._has_done(p, piece.processes)]
+            piece.parts = [p for p in piece.parts if p not in done]
+            piece.excluded += done
         if piece.keep and not (piece.processes or piece.forbidden or piece.dests):
-            piece.excluded += piece.parts
-            piece.parts = []
+            if piece.pronoun and self._worked_on(piece.parts, before):
+                piece.parts = []  # "..., then leave it there": where the work left it
+            else:
+                piece.excluded += piece.parts
+                piece.parts = []
         self.evidence.kept.update(piece.excluded)
         self.evidence.processes.update(piece.processes)
         self.evidence.forbidden.update(piece.forbidden)
@@ -262,8 +288,9 @@ class TolerantReader:
         prep = next((w for w in reversed(said) if w and w not in _SKIP), "")
         held = self._held(machine)
         at = len(said) - 1 - said[::-1].index(prep) if prep in said else -1
-        if at > 0 and said[at - 1] in ("not", "never") and prep in _PREPS:
-            return  # "not on the conveyor": where it does not go
+        negated = at > 0 and said[at - 1] in ("not", "never")
+        if prep in _PREPS and (negated or "nothing" in said[:at]):
+            return  # "not on the conveyor", "nothing goes in the scrap bin": no destination
         if prep in _KEEP or prep in ("touch", "clear"):  # "leave pallet 1 alone"
             piece.keep = True
             piece.excluded += sorted(held, key=list(self.scene.workpieces_by_id).index)
@@ -318,7 +345,9 @@ class TolerantReader:
                 (b.parts or b.excluded for b in reversed(before) if b.parts or b.excluded), []
             )
             return list(last)
-        if w in _ALL and (i + 1 >= len(toks) or toks[i + 1].word in _GENERIC):
+        if w in _ALL and (
+            i + 1 >= len(toks) or toks[i + 1].word in _GENERIC or w in ("everything", "anything")
+        ):
             return list(self.scene.workpieces_by_id)
         if w in _GENERIC and not any(t.word in _ALL for t in toks[max(0, i - 2) : i]):
             return []
@@ -329,15 +358,52 @@ class TolerantReader:
         nxt = toks[i + 1] if i + 1 < len(toks) else None
         if nxt is not None and nxt.entity is not None and nxt.entity.kind == "workpiece":
             return []  # "bracket L1", "housings A1 and A2": the type names the ids after it
+        owner = self._owner(toks, i, piece, before)
+        if owner is not None:
+            return owner
         level, ids = self.vocab.workpieces_tiered([w])
         if level != 2 or not ids:
             return []
+        numbers = self._numbers_after(toks, i)
+        if numbers:  # "Shells 1 and 2": those of the type with these numbers
+            return [x for n in numbers for x in self.vocab.by_number(list(ids), n)]
         if any(t.word in ("other", "others", "rest", "remaining") for t in toks[max(0, i - 3) : i]):
             return [x for x in ids if x not in mentioned]  # "the other two shells"
         quantified = any(t.word in _ALL | _PRONOUNS for t in toks[max(0, i - 3) : i])
         if singular(w) == w and len(ids) > 1 and not quantified:
             return []  # "the housing" where there are several: which one is not said
         return list(ids)
+
+    def _owner(
+        self, toks: list[Token], i: int, piece: _Piece, before: list[_Piece]
+    ) -> list[str] | None:
+        """'its gusset', 'their seals', "Hub 2's bearing": the parts of that type that are
+        joined onto the base just named."""
+        if i == 0 or toks[i - 1].word not in ("its", "their", "'s"):
+            return None
+        level, ids = self.vocab.workpieces_tiered([toks[i].word])
+        if level != 2 or not ids:
+            return None
+        named = [*piece.parts, *piece.targets] or next(
+            ([*b.parts, *b.targets] for b in reversed(before) if b.parts or b.targets), []
+        )
+        if toks[i - 1].word == "'s" and i >= 2 and toks[i - 2].entity is not None:
+            named = [toks[i - 2].entity.id]
+        bases = [w for w in named if w in self._bases]
+        if not bases:
+            return None
+        owned = [x for x in ids if self.scene.workpieces_by_id[x].assemble_onto in bases]
+        return owned or None
+
+    @staticmethod
+    def _numbers_after(toks: list[Token], i: int) -> list[str]:
+        out: list[str] = []
+        for t in toks[i + 1 :]:
+            if t.entity is None and t.word.isdigit():
+                out.append(t.word)
+            elif t.word not in ("and", ",", "&", "to") or not out:
+                break
+        return out
 
     def _range(self, toks: list[Token], i: int) -> list[str]:
         """'BR-1 to BR-4', 'W1-W3': the ids of the series between them."""
@@ -394,8 +460,28 @@ class TolerantReader:
         return [
             m.id
             for m in self.scene.machines
-            if {"scrap", "reject", "rejects", "quarantine"} & set(m.id.lower().split())
+            if {"scrap", "reject", "rejects", "quarantine"} & set(_LETTERS.split(m.id.lower()))
         ]
+
+    def _implied_join(self, toks: list[Token], piece: _Piece) -> None:
+        """'B1 + S1 into H1': parts put into or onto their base are joined to it, by the
+        join the base's machine hosts."""
+        if JOINS & set(piece.processes):
+            return
+        for i, tok in enumerate(toks[1:], 1):
+            base = tok.entity.id if tok.entity and tok.entity.kind == "workpiece" else None
+            if base in self._bases and toks[i - 1].word in ("into", "onto", "in_to", "on_to"):
+                at = self.scene.initial_location.get(base, "")
+                hosted = (
+                    [op for op in JOINS if self.scene.machines_by_id[at].hosts(op)] if at else []
+                )
+                if len(hosted) == 1:
+                    piece.processes.append(hosted[0])
+                return
+
+    def _has_done(self, wp: str, ops: list[OperationType]) -> bool:
+        states = self.scene.workpieces_by_id[wp].states
+        return any(RESULT_STATE[op] in states for op in ops if op in RESULT_STATE)
 
     def _two_meanings(self, word: str) -> bool:
         """'deburr' in a cell that can both bevel and polish."""
@@ -428,23 +514,27 @@ class TolerantReader:
         named_kept = kept & self.evidence.named
         last: list[str] = []
         previous: list[OperationType] = []
+        pending: list[OperationType] = []
         for index, piece in enumerate(pieces):
-            if (
-                piece.parts
-                and all(p in self._bases for p in piece.parts)
-                and (JOINS & set(piece.processes))
-            ):
-                scope = [*last, *piece.parts]  # "..., screw onto Housing 1": the part before
-            else:
-                scope = piece.parts or (last if piece.processes or piece.dests else [])
             if piece.again and not piece.processes:
                 piece.processes = list(previous)  # "K2 likewise", "same again for K2"
+            if pending and piece.parts and not piece.processes:
+                piece.processes = pending  # "press-fit: B1 + S1 into H1"
+            pending = []
+            if piece.processes and not piece.parts and not last and not piece.dests:
+                pending = list(piece.processes)  # a heading that names the work only
+                continue
+            bases_only = all(p in self._bases for p in piece.parts)
+            if bases_only and JOINS & set(piece.processes) and (piece.parts or piece.targets):
+                scope = [*(piece.parts or last), *piece.targets]  # "..., screw onto Housing 1"
+            else:
+                scope = piece.parts or (last if piece.processes or piece.dests else [])
             scope = [
                 p for p in scope if p not in kept or (p in piece.parts and p not in named_kept)
             ]
-            last = scope or last
+            last = [p for p in scope if p not in piece.targets] or last
             previous = piece.processes or previous
-            scope = self._joined(scope, piece.processes)
+            scope = self._joined([*scope, *piece.targets], piece.processes)
             for wp in scope:
                 if wp not in order:
                     order.append(wp)
@@ -488,6 +578,8 @@ class TolerantReader:
         ]
         if dest == self.scene.initial_location.get(wp) and not kept:
             dest = None
+        if dest and any(self.scene.machines_by_id[dest].hosts(op) for op in kept):
+            dest = None  # "into FX-7 and get screwed onto HSG-114": where it happens
         if not kept and dest is None:
             return None
         return WorkpieceGoal(
