@@ -360,3 +360,11 @@ def test_when_fifo_gets_stuck_cpsat_takes_over_outside_the_bench() -> None:
     assert helped.ok, helped.error
     assert helped.schedule_note is not None and helped.schedule_note.startswith("fifo got stuck")
     assert helped.summary()["schedule_note"] == helped.schedule_note
+
+
+def test_the_python_api_offers_readings_and_plans_the_one_picked() -> None:
+    assert imr.readings(SCENE, "Polish all workpieces and place them on the conveyor belt.") == []
+    offered = imr.readings(SCENE, "W2 wants a polish, then the conveyor belt pls")
+    assert offered and offered[0].wording == "Polish W2, then move it to Conveyor belt."
+    planned = imr.plan_goals(SCENE, offered[0].goals)
+    assert {op.workpiece for op in planned.plan.operations} == {"W2"}

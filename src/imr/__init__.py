@@ -3,6 +3,7 @@
 The pipeline's stages as functions (imported on first use, so `import imr` stays fast):
 
     plan = imr.plan_task(scene, "Polish all workpieces ...")     # -> PlanResult
+    options = imr.readings(scene, "W2 wants a polish pls")        # readings to confirm
     plan = imr.plan_goals(scene, goals)                           # the same, from a GoalSpec
     result, f = imr.schedule(scene, plan.plan, solver="cpsat")    # -> SolveResult, F
     source = imr.generate_program(scene, plan.plan, f)            # -> program text
@@ -15,7 +16,7 @@ from __future__ import annotations
 from typing import Any
 
 __version__ = "0.1.0"
-_API = ("plan_task", "plan_goals", "schedule", "generate_program", "execute", "run")
+_API = ("plan_task", "readings", "plan_goals", "schedule", "generate_program", "execute", "run")
 
 
 def __getattr__(name: str) -> Any:

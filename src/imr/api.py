@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from imr.errors import InstructionError
 from imr.execution import ExecutionResult
 from imr.execution import execute as _execute
 from imr.goals import GoalSpec
@@ -14,6 +15,8 @@ from imr.pipeline import NoScheduleError, RunOptions, RunResult, plan_from_goals
 from imr.pipeline import run as _run
 from imr.plan.models import TaskPlan
 from imr.planners import PlanResult, get_planner
+from imr.planners.readings import Reading
+from imr.planners.symbolic import SymbolicPlanner
 from imr.process_tree import ProcessTree
 from imr.programs.generators import GenerationInputs, generate
 from imr.scene.models import Scene
@@ -26,6 +29,20 @@ def plan_task(
     """H = (O, A, Q) for an instruction, validated against the scene, and the goals the
     planner understood (`PlanResult.goals`)."""
     return get_planner(planner, llm).plan(scene, instruction)
+
+
+def readings(scene: Scene, instruction: str) -> list[Reading]:
+    """What an instruction may mean, to confirm before planning: empty when the offline
+    planner is sure of it; otherwise up to three readings, best first, each a GoalSpec
+    the cell can do (`plan_goals` plans the one picked). A request the cell cannot do at
+    all raises its reason (`InstructionError`) instead."""
+    try:
+        SymbolicPlanner().plan(scene, instruction)
+    except InstructionError as exc:
+        if not exc.readings:
+            raise
+        return list(exc.readings)
+    return []
 
 
 def plan_goals(scene: Scene, goals: GoalSpec) -> PlanResult:
