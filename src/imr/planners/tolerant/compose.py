@@ -19,6 +19,7 @@ class Composer:
         order: list[str] = []
         processes: dict[str, list[OperationType]] = {}
         dest: dict[str, str] = {}
+        sites: dict[str, dict[OperationType, str]] = {}
         kept = {p for piece in pieces for p in piece.excluded}
         named_kept = kept & self.evidence.named
         last: list[str] = []
@@ -50,11 +51,16 @@ class Composer:
                 mine = processes.setdefault(wp, [])
                 mine += [op for op in piece.processes if op not in mine]
                 mine[:] = [op for op in mine if op not in piece.forbidden]
+                sites.setdefault(wp, {}).update(piece.sites)
                 if piece.dests:
                     chosen = piece.dests[-1][0] if len(piece.dests[-1]) == 1 else pick.get(index)
                     if chosen is not None:
                         dest[wp] = chosen
-        goals = [g for wp in order if (g := self._goal(wp, processes[wp], dest.get(wp)))]
+        goals = [
+            g
+            for wp in order
+            if (g := self._goal(wp, processes[wp], dest.get(wp), sites.get(wp, {})))
+        ]
         goals += [
             WorkpieceGoal(workpiece=wp, stays=True)
             for wp in sorted(named_kept)
@@ -75,7 +81,13 @@ class Composer:
             return scope
         return [w for w in scope if onto[w] in bases]
 
-    def _goal(self, wp: str, ops: list[OperationType], dest: str | None) -> WorkpieceGoal | None:
+    def _goal(
+        self,
+        wp: str,
+        ops: list[OperationType],
+        dest: str | None,
+        sites: dict[OperationType, str],
+    ) -> WorkpieceGoal | None:
         piece = self.scene.workpieces_by_id[wp]
         base = piece.assemble_onto
         kept = [
@@ -93,7 +105,7 @@ class Composer:
             return None
         return WorkpieceGoal(
             workpiece=wp,
-            processes=[ProcessGoal(type=op) for op in kept],
+            processes=[ProcessGoal(type=op, machine=sites.get(op)) for op in kept],
             destination=dest,
             onto=base if any(op in JOINS for op in kept) else None,
         )

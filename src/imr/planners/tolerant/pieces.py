@@ -23,6 +23,7 @@ class Piece:
     pronoun: bool = False
     again: bool = False  # "likewise", "the same for ...": the last step's processes
     targets: list[str] = field(default_factory=list)  # bases parts go onto ("on the frame")
+    sites: dict[OperationType, str] = field(default_factory=dict)  # where a process must be
     except_done: bool = False  # "except the one already done": those with the state
 
 

@@ -64,21 +64,36 @@ class PlaceReader:
             piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
             return  # "the ones on the infeed can stay", "leave them on the pallet"
         if where and (piece.parts or said[-4:]) and any(w in WHATEVER for w in said[-4:]):
-            piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
-            return  # "whatever is on Buffer 3"
+            order = list(self.scene.workpieces_by_id)
+            on = [p for p in piece.parts if p in held]
+            piece.parts = on or sorted(held, key=order.index)
+            return  # "whatever is on Buffer 3", "everything on INF-1"
         if prep in SOURCE_PREPS or (where and piece.parts and set(piece.parts) & held):
             narrowed = [p for p in piece.parts if p in held or p in piece.by_id]
             if not excepting:
                 piece.parts = narrowed or piece.parts
             return
-        if where and any(self.scene.machines_by_id[m].hosts(op) for m in machine for op in
-                         piece.processes):  # fmt: skip
+        if where and self._site(piece, machine):
             return  # "polish W1 on Polish cell 2": where it happens
         if not any(self.scene.machines_by_id[m].hosts(T) for m in machine):
             return
         piece.dests.append(machine)
         if len(machine) == 1 and by_id:
             self.evidence.dests.add(machine[0])
+
+    def _site(self, piece: Piece, machine: list[str]) -> bool:
+        """Whether `machine` is where one of the piece's processes happens; pinned in the
+        goals when the cell has more than one machine for it ("on the fine polishing
+        table", "polish (PT-3)")."""
+        hosted = [
+            op for op in piece.processes
+            if any(self.scene.machines_by_id[m].hosts(op) for m in machine)
+        ]  # fmt: skip
+        for op in hosted:
+            hosts = [m for m in self.scene.machines if m.hosts(op)]
+            if len(machine) == 1 and len(hosts) > 1:
+                piece.sites[op] = machine[0]
+        return bool(hosted)
 
     def _machine_at(self, toks: list[Token], i: int) -> list[str]:
         """The machines a name or a description starting here may mean."""

@@ -33,6 +33,7 @@ from imr.planners.tolerant.words import (
     KEEP,
     LATER,
     LIKEWISE,
+    NEEDS,
     NOUN_LEAD,
     ONTO,
     PASSIVE,
@@ -173,7 +174,7 @@ class TolerantReader(PlaceReader, Composer):
             compound = i + 1 < len(toks) and toks[i + 1].word in self._type_words
             if w in self._type_words and compound:
                 continue  # "the mounting brackets": part of a type, not a process
-            op = self._process(w, said[max(0, i - 3) : i])
+            op = self._process(w, said[max(0, i - 3) : i], said[:i])
             if op is None:
                 continue
             prev = said[max(0, i - 3) : i]
@@ -182,6 +183,8 @@ class TolerantReader(PlaceReader, Composer):
             if self._two_meanings(w):
                 piece.unsure.append(op)
         self._implied_join(toks, piece)
+        piece.dests = [d for d in piece.dests if not self._site(piece, d)]  # "-> PT-3 polish"
+        piece.parts = [p for p in piece.parts if p not in piece.excluded]
         if piece.except_done:
             done = [p for p in piece.parts if self._has_done(p, piece.processes)]
             piece.parts = [p for p in piece.parts if p not in done]
@@ -324,6 +327,11 @@ class TolerantReader(PlaceReader, Composer):
                     piece.processes.append(hosted[0])
                 return
 
+    @staticmethod
+    def _in_a_run(prev: list[str]) -> bool:
+        """'to be bevelled, welded and polished': a participle in a list after a request."""
+        return len(prev) >= 2 and prev[-1] in (",", "and") and state_word(prev[-2]) is not None
+
     def _has_done(self, wp: str, ops: list[OperationType]) -> bool:
         states = self.scene.workpieces_by_id[wp].states
         return any(RESULT_STATE[op] in states for op in ops if op in RESULT_STATE)
@@ -333,11 +341,12 @@ class TolerantReader(PlaceReader, Composer):
         options = AMBIGUOUS_PROCESSES.get(VERB_FORMS.get(word, word), ())
         return sum(any(m.hosts(o) for m in self.scene.machines) for o in options) > 1
 
-    def _process(self, w: str, prev: list[str]) -> OperationType | None:
+    def _process(self, w: str, prev: list[str], so_far: list[str]) -> OperationType | None:
         base = VERB_FORMS.get(w)
         if base is not None and VERBS[base] is not T:
             state = state_word(w)
-            if state is not None and not any(p in PASSIVE for p in prev[-2:]):
+            asked = any(p in PASSIVE for p in prev[-2:]) or any(p in NEEDS for p in so_far)
+            if state is not None and not (asked or self._in_a_run(prev)):
                 return None  # "already polished": a state, not a request
         elif w not in PROCESS_NOUNS:
             return None

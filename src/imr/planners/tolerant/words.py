@@ -43,7 +43,8 @@ STEP_WORDS = frozenset(
 #: Verbs that send a part to where rejects go: "L4 - scrap", "reject it".
 SCRAP = frozenset(words("scrap scrapped reject rejected"))
 LIKEWISE = frozenset(words("likewise same ditto too"))
-ONTO = frozenset(words("onto on_to into in_to on in to"))
+ONTO = frozenset(words("onto on_to into in_to on in to for"))
+NEEDS = frozenset(words("need needs want wants require requires"))
 AGAIN = frozenset(words("again rework redo re-do"))
 PASSIVE = frozenset(words("be been being get gets getting got needs need to_be"))
 
