@@ -220,3 +220,8 @@ def test_imr_run_on_an_unsure_instruction_prints_readings_writes_them_and_runs_o
     chosen = runner.invoke(app, ["run", str(BRACKETS), "--goals", str(first)])
     assert chosen.exit_code == 0, chosen.output
     assert "goal reached" in chosen.stdout
+
+
+def test_a_request_the_cell_cannot_do_gets_its_reason_and_no_reading() -> None:
+    error = refusal(cell(), "Polish BR-1 and put it on the outfeed pallet.")
+    assert "polish" in str(error) and error.readings == ()

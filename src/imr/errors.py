@@ -106,6 +106,12 @@ class InstructionError(UserError):
         self.readings: tuple[Any, ...] = ()
 
 
+class CannotDoError(InstructionError):
+    """The instruction was understood, but the cell cannot do it: no machine hosts the
+    process, or no robot can reach or handle the part. Its reason is the answer; no
+    rewording or reading would help."""
+
+
 class UnknownNameError(UserError, KeyError):
     """A registry was asked for a name it does not have."""
 

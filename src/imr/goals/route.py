@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from itertools import pairwise
 
-from imr.errors import InstructionError
+from imr.errors import CannotDoError, InstructionError
 from imr.goals.intents import Intent
 from imr.goals.joins import check_capacity, joined, related
 from imr.goals.paths import MachineGraph, able, probe, why_nobody
@@ -255,7 +255,7 @@ class Router:
         op = intent.op
         hosts = [m.id for m in self.scene.machines if m.hosts(op)]
         if not hosts:
-            raise InstructionError(
+            raise CannotDoError(
                 f"no machine of the scene hosts {op.value} (needed for {intent.where})"
             )
         if intent.machines:
@@ -269,7 +269,7 @@ class Router:
         fit = [m for m in hosts if able(self.scene, op, wp, m)]
         if not fit:
             whys = "; ".join(f"on '{m}': {why_nobody(self.scene, probe(op, wp, m))}" for m in hosts)
-            raise InstructionError(f"no robot can {op.value} '{wp}' ({intent.where}): {whys}")
+            raise CannotDoError(f"no robot can {op.value} '{wp}' ({intent.where}): {whys}")
         return fit
 
     def _nearest(

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 
-from imr.errors import InstructionError, InternalError
+from imr.errors import CannotDoError, InstructionError, InternalError
 from imr.goals.compile import describe_operation, plan_from_routes, unable
 from imr.goals.intents import Intent
 from imr.goals.route import Router
@@ -38,6 +38,8 @@ class SymbolicPlanner:
 
         try:
             result = self._plan(scene, instruction)
+        except CannotDoError:
+            raise  # understood, and beyond the cell: the reason is the answer
         except InstructionError as exc:
             exc.hints = advise(scene, instruction, exc, self._plan)
             exc.readings = tuple(
@@ -69,7 +71,7 @@ class SymbolicPlanner:
             raise InstructionError(f"nothing to do for {instruction.strip()!r}: {done}")
         plan = plan_from_routes(scene, routes)
         for op, why in unable(scene, plan):
-            raise InstructionError(f"no robot can do {describe_operation(op)}: {why}; {LLM_HINT}")
+            raise CannotDoError(f"no robot can do {describe_operation(op)}: {why}; {LLM_HINT}")
         problems = check_plan(scene, plan, flexible=True)
         if problems:
             raise InternalError(

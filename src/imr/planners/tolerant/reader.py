@@ -34,6 +34,7 @@ from imr.planners.tolerant.words import (
     LATER,
     LIKEWISE,
     NEEDS,
+    NOT_NOUNS,
     NOUN_LEAD,
     ONTO,
     PASSIVE,
@@ -172,8 +173,8 @@ class TolerantReader(PlaceReader, Composer):
                     piece.dests.append(rejects)
                 continue
             compound = i + 1 < len(toks) and toks[i + 1].word in self._type_words
-            if w in self._type_words and compound:
-                continue  # "the mounting brackets": part of a type, not a process
+            if (w in self._type_words and compound) or self._modifier(toks, i):
+                continue  # "the mounting brackets", "a cracked mounting boss": not a process
             op = self._process(w, said[max(0, i - 3) : i], said[:i])
             if op is None:
                 continue
@@ -326,6 +327,18 @@ class TolerantReader(PlaceReader, Composer):
                 if len(hosted) == 1:
                     piece.processes.append(hosted[0])
                 return
+
+    @staticmethod
+    def _modifier(toks: list[Token], i: int) -> bool:
+        """An -ing word before a plain noun describes it ("a mounting boss")."""
+        nxt = toks[i + 1] if i + 1 < len(toks) else None
+        if not toks[i].word.endswith("ing") or nxt is None or nxt.entity is not None or i == 0:
+            return False
+        prev = toks[i - 1].word
+        adjective = prev.endswith("ed") and prev not in NEEDS and len(prev) > 4  # "cracked"
+        described = prev in ("a", "an", "the", "its", "their") or adjective
+        w = nxt.word
+        return described and w.isalpha() and w not in NOT_NOUNS and VERB_FORMS.get(w) is None
 
     @staticmethod
     def _in_a_run(prev: list[str]) -> bool:

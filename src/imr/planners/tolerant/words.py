@@ -44,6 +44,13 @@ STEP_WORDS = frozenset(
 SCRAP = frozenset(words("scrap scrapped reject rejected"))
 LIKEWISE = frozenset(words("likewise same ditto too"))
 ONTO = frozenset(words("onto on_to into in_to on in to for"))
+#: Words after an -ing word that show it is the verb, not a modifier ("polishing it").
+NOT_NOUNS = PREPS | frozenset(
+    words(
+        "and or then it them both all of the a an first only before after please now next "
+        "no not today tomorrow time work again too also as"
+    )
+)
 NEEDS = frozenset(words("need needs want wants require requires"))
 AGAIN = frozenset(words("again rework redo re-do"))
 PASSIVE = frozenset(words("be been being get gets getting got needs need to_be"))
