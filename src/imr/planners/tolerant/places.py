@@ -9,6 +9,7 @@ from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.tokens import Token
 from imr.planners.tolerant.pieces import Evidence, Piece
 from imr.planners.tolerant.words import (
+    EXIT_WORDS,
     GENERIC,
     KEEP,
     LETTERS,
@@ -80,6 +81,10 @@ class PlaceReader:
         piece.dests.append(machine)
         if len(machine) == 1 and by_id:
             self.evidence.dests.add(machine[0])
+
+    def _exits(self) -> list[str]:
+        """Where finished parts leave the cell: the machines named for it."""
+        return [m.id for m in self.scene.machines if EXIT_WORDS & set(LETTERS.split(m.id.lower()))]
 
     def _site(self, piece: Piece, machine: list[str]) -> bool:
         """Whether `machine` is where one of the piece's processes happens; pinned in the

@@ -37,6 +37,7 @@ from imr.planners.tolerant.words import (
     NOT_NOUNS,
     NOUN_LEAD,
     ONTO,
+    OUT,
     PASSIVE,
     PRONOUNS,
     REST,
@@ -166,6 +167,9 @@ class TolerantReader(PlaceReader, Composer):
                 w = tok.word  # a machine called "Weld", used as the verb: "bevel, weld it"
             elif machine := self._machine_at(toks, i):
                 self._place(piece, machine, said[:i], tok.entity is not None, excepting, before)
+                continue
+            if w in OUT and i == len(toks) - 1 and not piece.dests and self._exits():
+                piece.dests.append(self._exits())  # "... then out", "ship it"
                 continue
             if w in SCRAP and not any(tok.entity for tok in toks[i + 1 : i + 2]):
                 rejects = self._rejects()

@@ -51,6 +51,9 @@ NOT_NOUNS = PREPS | frozenset(
         "no not today tomorrow time work again too also as"
     )
 )
+#: A last word that sends a part out of the cell: "..., then out", "ship it".
+OUT = frozenset(words("out ship shipped"))
+EXIT_WORDS = frozenset(words("out outfeed outbound outgoing exit shipping"))
 NEEDS = frozenset(words("need needs want wants require requires"))
 AGAIN = frozenset(words("again rework redo re-do"))
 PASSIVE = frozenset(words("be been being get gets getting got needs need to_be"))
