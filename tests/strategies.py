@@ -323,3 +323,20 @@ def random_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
             goal["destination"] = "Belt"
         goals.append(goal)
     return scene, {"goals": goals}
+
+
+@st.composite
+def timed_cells(draw: st.DrawFn) -> tuple[Scene, dict[str, Any]]:
+    """A random cell of `random_cells` given times: machine positions on a line, process
+    times per machine, robot speeds and handling times (some robots without a speed)."""
+    scene, goals = draw(random_cells())
+    data = scene.model_dump(mode="json", exclude_defaults=True)
+    for i, machine in enumerate(data["machines"]):
+        machine["position"] = [float(i) * draw(st.sampled_from([0.5, 1.0, 2.5])), 0.0]
+        hosted = [op for op in machine.get("operations", []) if op != "transport"]
+        machine["process_times"] = {op: draw(st.sampled_from([4, 12.5, 40])) for op in hosted}
+    for robot in data["robots"]:
+        if draw(st.booleans()):
+            robot["speed"] = draw(st.sampled_from([0.25, 0.5, 1.0]))
+        robot["handling_time"] = draw(st.sampled_from([1.0, 3.0]))
+    return Scene.model_validate(data), goals

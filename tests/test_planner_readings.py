@@ -217,6 +217,8 @@ def test_imr_run_on_an_unsure_instruction_prints_readings_writes_them_and_runs_o
     assert f"imr run {BRACKETS} --goals {first}" in unsure.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["readings"][0]["goals"] == json.loads(first.read_text())
+    report = (out / "report.html").read_text()
+    assert "Did you mean" in report and "readings/1.goals.json" in report
     chosen = runner.invoke(app, ["run", str(BRACKETS), "--goals", str(first)])
     assert chosen.exit_code == 0, chosen.output
     assert "goal reached" in chosen.stdout

@@ -38,7 +38,8 @@ def nodes(scene: Scene, plan: TaskPlan) -> tuple[Node, ...]:
     found = []
     for i, op in enumerate(plan.operations):
         candidates = tuple(capable_robots(scene, op))
-        duration, own = op.duration, tuple[tuple[str, int], ...]()
+        duration = op.duration
+        own = tuple((r, op.durations[r]) for r in candidates if r in op.durations)
         if scene.timed and "duration" not in op.model_fields_set:
             duration, own = durations(scene, op, candidates)
         found.append(
@@ -171,8 +172,25 @@ def build_graph(scene: Scene, plan: TaskPlan) -> DisjunctiveGraph:
         stays=stays(chains, by_id, resources.initial_location),
         name=scene.name,
         zone_edges=zone_edges(vertices, resources.zones),
-        time_unit="s" if scene.timed else "step",
+        time_unit="s" if scene.timed or plan.time_unit == "s" else "step",
     )
+
+
+def timed_plan(plan: TaskPlan, graph: DisjunctiveGraph) -> TaskPlan:
+    """The plan with the durations G gave its operations written in, and their unit, so
+    that a saved plan schedules to the same cycle time as the run that wrote it."""
+    by_id = {n.id: n for n in graph.nodes}
+    operations = [
+        op.model_copy(
+            update={"duration": by_id[op.id].duration, "durations": dict(by_id[op.id].durations)}
+        )
+        if op.id in by_id
+        else op
+        for op in plan.operations
+    ]
+    for op in operations:  # written in: a reload takes them as given, not from the scene
+        op.model_fields_set.update({"duration", "durations"})
+    return plan.model_copy(update={"operations": operations, "time_unit": graph.time_unit})
 
 
 def allocate(graph: DisjunctiveGraph, allocation: Mapping[str, str]) -> DisjunctiveGraph:

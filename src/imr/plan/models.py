@@ -7,6 +7,7 @@ same schema works as a structured-output target for language models.
 from __future__ import annotations
 
 from functools import cached_property
+from typing import Literal
 
 from pydantic import Field, model_validator
 
@@ -24,7 +25,17 @@ class Operation(Strict):
     machine_2: Id | None = Field(
         default=None, description="Transport only: where the workpiece is placed."
     )
-    duration: int = Field(default=1, ge=1, description="Duration in steps.")
+    duration: int = Field(
+        default=1,
+        ge=1,
+        description="Duration in the plan's time unit (steps, or seconds for a timed cell); "
+        "left out, a timed scene gives it.",
+    )
+    durations: dict[Id, int] = Field(
+        default_factory=dict,
+        description="Transports: each capable robot's own duration where they differ "
+        "(a faster robot finishes sooner); `duration` is then the shortest.",
+    )
 
     @model_validator(mode="after")
     def _machine_2_only_for_transport(self) -> Operation:
@@ -62,6 +73,9 @@ class TaskPlan(Strict):
     operations: list[Operation] = Field(min_length=1)
     allocations: list[Allocation] = Field(default_factory=list)
     precedence: list[Precedence] = Field(default_factory=list)
+    time_unit: Literal["step", "s"] = Field(
+        default="step", description="What the durations count: unit steps or seconds."
+    )
 
     @cached_property
     def operations_by_id(self) -> dict[str, Operation]:

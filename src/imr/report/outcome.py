@@ -84,6 +84,29 @@ def banner(files: RunFiles) -> str:
     return f'<div id="verdict" class="{verdict}">{esc(text)}</div>{extra}'
 
 
+def _readings(readings: list[dict[str, object]]) -> str:
+    """An unsure instruction's readings, as `imr run` printed them, with their files."""
+    if not readings:
+        return ""
+    items = []
+    for n, r in enumerate(readings, 1):
+        unused = r.get("unused") or []
+        note = (
+            f" (not used: {', '.join(map(str, unused))})"
+            if isinstance(unused, list) and unused
+            else ""
+        )
+        items.append(
+            f"<li>{esc(str(r.get('wording', '')))}{esc(note)} "
+            f"<code>readings/{n}.goals.json</code></li>"
+        )
+    return (
+        "<h3>Did you mean</h3><p>The instruction could be read more than one way; none of "
+        "these ran. Run one with <code>imr run SCENE --goals readings/N.goals.json</code>.</p>"
+        f'<ol class="readings">{"".join(items)}</ol>'
+    )
+
+
 def outcome_section(files: RunFiles) -> str:
     s, status = files.summary, files.status or {}
     if not s and not status:
@@ -101,7 +124,7 @@ def outcome_section(files: RunFiles) -> str:
             else "no schedule",
         ),
     ]
-    parts = [facts(rows)]
+    parts = [facts(rows), _readings(s.get("readings") or [])]
     goal = [str(g) for g in s.get("goal") or status.get("goal") or []]
     reached = set(map(str, s.get("reached") or status.get("reached") or []))
     marks = [(("✔ reached" if g in reached else "✘ missed"), g) for g in goal]

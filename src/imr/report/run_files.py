@@ -11,8 +11,10 @@ import json
 from pathlib import Path
 from typing import Any
 
+from imr.graph.build import timed_plan
 from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot, schedule_rows
 from imr.pipeline import RunResult
+from imr.plan.models import TaskPlan
 from imr.process_tree import default_tree
 from imr.report.gantt import write_gantt
 from imr.report.html import FIGURES, build_report
@@ -21,6 +23,17 @@ from imr.report.html import FIGURES, build_report
 def _dump(path: Path, data: Any) -> Path:
     path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
     return path
+
+
+def plan_json(plan: TaskPlan) -> dict[str, Any]:
+    """plan.json: per-robot durations only where they differ, the unit only when timed."""
+    data = plan.model_dump(mode="json")
+    for op in data["operations"]:
+        if not op.get("durations"):
+            op.pop("durations", None)
+    if data.get("time_unit") == "step":
+        data.pop("time_unit")
+    return data
 
 
 def write_readings(result: RunResult, out: Path) -> list[Path]:
@@ -50,7 +63,9 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
     written += write_readings(result, out)
     plan = result.final_plan
     if plan is not None:
-        written.append(_dump(out / "plan.json", plan.model_dump(mode="json")))
+        if result.graph is not None:
+            plan = timed_plan(plan, result.graph)
+        written.append(_dump(out / "plan.json", plan_json(plan)))
     if result.graph is not None:
         written.append(_dump(out / "graph.json", graph_to_json(result.graph, result.f)))
         (out / "graph.dot").write_text(_graph_dot(result), encoding="utf-8")
