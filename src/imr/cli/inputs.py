@@ -10,10 +10,11 @@ from typing import Annotated
 import typer
 
 from imr import examples
-from imr.cli.core import app, friendly, out
+from imr.cli.core import EXIT_INPUT, app, err, friendly, out
 from imr.errors import UserError
 from imr.goals import compile_goals, goals_schema, load_goals
 from imr.plan import TaskPlan, load_plan
+from imr.plan.warnings import scene_warnings
 from imr.scene import Scene, load_scene
 
 
@@ -32,13 +33,20 @@ def validate(
     goals: Annotated[
         Path | None, typer.Option(help="Also check these goals: can this cell reach them?")
     ] = None,
+    strict: Annotated[
+        bool, typer.Option(help="Treat warnings (what no plan could use) as errors: exit 1.")
+    ] = False,
 ) -> None:
-    """Check a scene (and optionally a plan or goals); print one line per problem."""
+    """Check a scene (and optionally a plan or goals); print one line per problem, and a
+    warning for each robot, machine or part that no plan could use."""
     loaded = load_scene(scene)
     out.print(
         f"ok: {scene}: {len(loaded.robots)} robots, {len(loaded.machines)} machines, "
         f"{len(loaded.workpieces)} workpieces"
     )
+    warned = scene_warnings(loaded)
+    for problem in warned:
+        err.print(f"warning: {scene}: {problem}", markup=False, soft_wrap=True)
     if plan is not None:
         h = load_plan(plan, loaded, flexible=flexible)
         out.print(f"ok: {plan}: {len(h.operations)} operations, {len(h.allocations)} allocations")
@@ -48,6 +56,9 @@ def validate(
         out.print(
             f"ok: {goals}: {len(spec.goals)} goals, reached by {len(compiled.plan.operations)} operations"
         )
+    if strict and warned:
+        err.print(f"error: {len(warned)} warning(s) and --strict", markup=False)
+        raise typer.Exit(EXIT_INPUT)
 
 
 @app.command()
