@@ -322,3 +322,39 @@ def test_the_page_prefills_reading_1_of_an_unsure_instruction_and_switches_readi
         page.screenshot(path=os.path.join(os.environ["IMR_SCREENSHOT_DIR"], "readings.png"))
     assert shot.stat().st_size > 10_000
     assert errors == []
+
+
+def test_the_page_speaks_seconds_for_a_timed_cell_and_describes_an_uploaded_scene(
+    browser: Any, server: str, tmp_path: Path
+) -> None:
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    errors: list[str] = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.goto(server + "/")
+    page.wait_for_selector("#example-select option[value='timed-cell']", state="attached")
+    page.select_option("#example-select", "timed-cell")
+    page.click("#load-example")
+    page.wait_for_selector("#cell svg")
+    page.click("#understand")
+    page.wait_for_selector(".goal-row[data-workpiece='W2']")
+    page.click("#run")
+    page.wait_for_function(
+        "() => /goal reached|error|failed/.test(document.querySelector('#outcome').textContent"
+        " + document.querySelector('#run-error').textContent)",
+        timeout=90_000,
+    )
+    outcome = page.text_content("#outcome") or ""
+    assert "cycle time 67 s" in outcome and "steps" not in outcome, outcome
+    # the drawing's labels are centred under their boxes, as in the report
+    anchors = page.eval_on_selector_all(
+        "#cell svg text.m-label", "els => els.map(e => getComputedStyle(e).textAnchor)"
+    )
+    assert anchors and set(anchors) == {"middle"}
+    own = tmp_path / "own.json"
+    scene = json.loads((ROOT / "tests" / "data" / "planner" / "bracket_cell.json").read_text())
+    own.write_text(json.dumps(scene))
+    page.set_input_files("#scene-file", str(own))
+    page.wait_for_function(
+        "() => document.querySelector('#example-description').textContent.includes('Brackets')"
+    )
+    assert errors == []

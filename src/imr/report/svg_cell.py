@@ -100,7 +100,8 @@ class CellDrawing:
         parts = [
             f'<svg id="{element_id}" class="cell" xmlns="http://www.w3.org/2000/svg" '
             f'viewBox="0 0 {f.width:.0f} {f.height:.0f}" width="{f.width:.0f}" '
-            f'height="{f.height:.0f}" role="img" aria-label="cell layout">'
+            f'height="{f.height:.0f}" role="img" aria-label="cell layout">',
+            CELL_STYLE,
         ]
         parts += [self._reach(r.id, r.workspace) for r in self.scene.robots]
         parts += [self._zone(z.id, z.machines) for z in self.scene.zones]
@@ -220,6 +221,19 @@ def short(name: str) -> str:
     if len(words) > 1 and words[-1].isdigit():
         return words[0][0].upper() + words[-1]
     return name[:3]
+
+
+#: The drawing's own text styles, so that it reads the same in the report, the web app and
+#: on its own (labels centred under their boxes, not starting at the centre).
+CELL_STYLE = (
+    "<style>"
+    ".cell text{font-family:system-ui,'DejaVu Sans',sans-serif}"
+    ".cell .m-label{font-size:11px;font-weight:600;text-anchor:middle}"
+    ".cell .m-kind,.cell .r-label,.cell .wp-label{font-size:10px;text-anchor:middle;fill:#424242}"
+    ".cell .r-short{font-size:11px;font-weight:700;text-anchor:middle;fill:#fff}"
+    ".cell .r-hold{font-size:10.5px;text-anchor:middle;fill:#c62828;font-weight:600}"
+    "</style>"
+)
 
 
 def scene_svg(scene: Scene, element_id: str = "cell-svg") -> str:

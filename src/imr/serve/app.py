@@ -194,6 +194,7 @@ def create_app(
             {
                 "ok": True,
                 "svg": await asyncio.to_thread(scene_svg, scene),
+                "description": scene.description or scene.name or "",
                 "workpieces": [w.id for w in scene.workpieces],
                 "machines": [{"id": m.id, "kind": m.kind.value} for m in scene.machines],
                 "processes": processes,

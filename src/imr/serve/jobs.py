@@ -124,7 +124,16 @@ class JobManager:
             write_run(result, job.directory)
             job.stage("report", "done")
             summary = result.summary()
-            keep = ("ok", "goal", "reached", "missed", "makespan", "stop")
+            keep = (
+                "ok",
+                "goal",
+                "reached",
+                "missed",
+                "makespan",
+                "time_unit",
+                "cycle_time_s",
+                "stop",
+            )
             error = _one_line(result.error) if result.error is not None else None
             if error is None and result.execution is not None and result.execution.error:
                 error = f"program: {result.execution.error.sentence()}"

@@ -11,6 +11,7 @@ const state = {
   workpieces: [],
   machines: [],
   processes: [],
+  description: "",
   examples: [],
   run: 0, // increases with each started run; stale job updates are ignored
 };
@@ -133,7 +134,12 @@ function loadSceneFile() {
       showProblems([`not JSON: ${err.message}`]);
       return;
     }
-    submitScene(scene).catch((err) => showError($("scene-error"), err.message));
+    submitScene(scene)
+      .then(() => {
+        // an uploaded scene is described by itself, not by the example shown before
+        $("example-description").textContent = state.scene ? state.description : "";
+      })
+      .catch((err) => showError($("scene-error"), err.message));
   };
   reader.onerror = () => showError($("scene-error"), `could not read the file: ${file.name}`);
   reader.readAsText(file);
@@ -164,6 +170,7 @@ async function submitScene(scene) {
     state.workpieces = data.workpieces || [];
     state.machines = data.machines || [];
     state.processes = data.processes || [];
+    state.description = data.description || "";
     showProblems([]);
     $("cell").innerHTML = data.svg || ""; // server-escaped SVG (the only innerHTML use)
     fillAddWorkpiece();
@@ -458,7 +465,9 @@ function showJob(job) {
     let text = `goal reached ${reached}/${total}`;
     const missed = summary.missed || [];
     if (missed.length) text += `; missed: ${missed.map(itemText).join(", ")}`;
-    if (summary.makespan !== null && summary.makespan !== undefined) {
+    if (summary.cycle_time_s !== null && summary.cycle_time_s !== undefined) {
+      text += `; cycle time ${summary.cycle_time_s} s`; // a timed cell: in seconds
+    } else if (summary.makespan !== null && summary.makespan !== undefined) {
       text += `; makespan ${summary.makespan} steps`;
     }
     outcome.textContent = text;
