@@ -456,3 +456,38 @@ def test_validate_checks_goals_against_the_cell(invoke: Any, tmp_path: Path) -> 
         f"error: {bad}: goals[0].destination: unknown machine 'Polishing table 2'; the scene "
         "has Pallet, Polishing table 1, Conveyor belt"
     ]
+
+
+def test_every_commands_help_names_only_the_arguments_it_has() -> None:
+    """An option's help that says "instead of SCENE and PLAN" must be on a command that
+    takes SCENE and PLAN."""
+    import typer.main
+
+    from imr.cli import COMMAND_MODULES, load_commands
+
+    load_commands(COMMAND_MODULES)
+
+    def commands(group: Any, prefix: str) -> list[tuple[str, Any]]:
+        found: list[tuple[str, Any]] = []
+        for name, cmd in group.commands.items():
+            if hasattr(cmd, "commands"):
+                found += commands(cmd, f"{prefix}{name} ")
+            else:
+                found.append((prefix + name, cmd))
+        return found
+
+    every = commands(typer.main.get_command(app), "")
+
+    def arguments(cmd: Any) -> set[str]:
+        return {p.name.upper() for p in cmd.params if p.param_type_name == "argument" and p.name}
+
+    names = {a for _, cmd in every for a in arguments(cmd)}  # SCENE, PLAN, INSTRUCTION, ...
+    assert {"SCENE", "PLAN", "INSTRUCTION"} <= names
+    checked = 0
+    for name, cmd in every:
+        for param in cmd.params:
+            said = set(re.findall(r"\b[A-Z][A-Z_]{2,}\b", getattr(param, "help", None) or ""))
+            wrong = (said & names) - arguments(cmd)
+            assert not wrong, f"imr {name} --{param.name}: help names {wrong}, not its arguments"
+            checked += 1
+    assert checked > 50

@@ -37,8 +37,10 @@ def validate(
         bool, typer.Option(help="Treat warnings (what no plan could use) as errors: exit 1.")
     ] = False,
 ) -> None:
-    """Check a scene (and optionally a plan or goals); print one line per problem, and a
-    warning for each robot, machine or part that no plan could use."""
+    """Check a scene (and optionally a plan or goals); print one line per problem.
+
+    A robot, machine or part that no plan could use is a warning (an error with --strict).
+    """
     loaded = load_scene(scene)
     out.print(
         f"ok: {scene}: {len(loaded.robots)} robots, {len(loaded.machines)} machines, "

@@ -31,7 +31,7 @@ from imr.cli.fault_options import (
     print_stop,
 )
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
-from imr.cli.scheduling import ExampleOpt, SolverName, SolverOpt
+from imr.cli.scheduling import RunExampleOpt, SolverName, SolverOpt
 from imr.errors import InputError, InternalError, UserError
 from imr.goals import describe, load_goals
 from imr.llm import OpenAIBackend
@@ -160,7 +160,7 @@ def run_command(
     instruction: Annotated[
         str | None, typer.Argument(help="What to do, in plain words.", show_default=False)
     ] = None,
-    example: ExampleOpt = None,
+    example: RunExampleOpt = None,
     goals: Annotated[
         Path | None,
         typer.Option(

@@ -28,6 +28,12 @@ PlanArg = Annotated[Path | None, typer.Argument(help="Plan JSON file.", show_def
 ExampleOpt = Annotated[
     str | None, typer.Option(help="Use a bundled example instead of SCENE and PLAN.")
 ]
+#: `imr run`'s: an example gives the scene and the instruction.
+RunExampleOpt = Annotated[
+    str | None,
+    typer.Option(help="Use a bundled example (its scene and instruction) instead of SCENE and "
+                 "INSTRUCTION."),
+]  # fmt: skip
 SolverOpt = Annotated[SolverName, typer.Option(help="Scheduler.")]
 TimeOpt = Annotated[float, typer.Option(help="Time limit in seconds (cpsat).")]
 WorkersOpt = Annotated[int, typer.Option(help="Search workers (cpsat).")]
