@@ -41,7 +41,10 @@ def write_gantt(
     workpieces = sorted({n.workpiece for n in graph.nodes})
     colours = colormaps["tab20"]
     height = max(2.0, 0.5 * len(names) + 1.2)
-    width = min(40.0, max(6.0, 0.35 * schedule.makespan + 3))
+    seconds = graph.time_unit == "s"
+    # in seconds one readable page width (a column per second would be metres wide)
+    width = 12.0 if seconds else min(40.0, max(6.0, 0.35 * schedule.makespan + 3))
+    per_unit = (width - 2.5) * 72 / max(schedule.makespan, 1)  # points per time unit
     fig = Figure(figsize=(width, height))  # not pyplot: the web app draws from threads
     FigureCanvasAgg(fig)
     ax = fig.subplots()
@@ -50,13 +53,15 @@ def write_gantt(
         y = names.index(rows[slot.op])
         colour = colours(workpieces.index(node.workpiece) % 20)
         ax.barh(y, slot.end - slot.start, left=slot.start, color=colour, edgecolor="black")
-        if len(graph.nodes) <= 200:
+        fits = (slot.end - slot.start) * per_unit >= 5.5 * len(slot.op) + 2
+        if len(graph.nodes) <= 200 and fits:
             ax.text((slot.start + slot.end) / 2, y, slot.op, ha="center", va="center", fontsize=8)
     ax.set_yticks(range(len(names)), labels=names)
     ax.invert_yaxis()
     ax.set_xlabel("seconds" if graph.time_unit == "s" else "step")
     ax.set_xlim(0, max(schedule.makespan, 1))
-    ax.set_title(title or f"{graph.name or 'schedule'}: makespan {schedule.makespan}")
+    span = f"cycle time {schedule.makespan} s" if seconds else f"makespan {schedule.makespan}"
+    ax.set_title(title or f"{graph.name or 'schedule'}: {span}")
     ax.grid(axis="x", linestyle=":", alpha=0.6)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -70,6 +70,20 @@ class RunFiles:
         return max((s.end for s in self.slots), default=0)
 
     @property
+    def seconds(self) -> bool:
+        """A timed run: its schedule is in seconds, not unit steps."""
+        unit = self.summary.get("time_unit") or (self.graph or {}).get("time_unit")
+        return unit == "s"
+
+    @property
+    def events(self) -> list[int]:
+        """The times at which an operation starts or ends, from 0 to the makespan: where
+        the report's timeline and step slider stop in a timed run (every step otherwise)."""
+        if not self.seconds:
+            return list(range(self.makespan + 1))
+        return sorted({0, *(s.start for s in self.slots), *(s.end for s in self.slots)})
+
+    @property
     def operations(self) -> dict[str, dict[str, Any]]:
         """Operation id -> its fields (plan.json first, else the graph's vertices)."""
         ops = (self.plan or {}).get("operations") or (self.graph or {}).get("vertices") or []

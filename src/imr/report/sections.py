@@ -3,6 +3,8 @@ plan, G and F, the Gantt chart and the paper's per-robot timeline."""
 
 from __future__ import annotations
 
+import itertools
+
 from imr.report.htmlkit import esc, facts, missing, section, table
 from imr.report.load import RunFiles
 from imr.report.outcome import first_error, span_words
@@ -196,7 +198,9 @@ def schedule_section(files: RunFiles) -> str:
         "\n".join(
             [
                 f'<p id="makespan" data-makespan="{esc(sched.get("makespan"))}">{esc(line)}</p>',
-                '<div class="figure">' + gantt_svg(files.rows, files.makespan) + "</div>",
+                '<div class="figure">'
+                + gantt_svg(files.rows, files.makespan, files.seconds)
+                + "</div>",
                 table(
                     (
                         "operation",
@@ -220,25 +224,50 @@ def timeline_section(files: RunFiles) -> str:
     rows = files.timeline()
     if not rows:
         return section("timeline", "Timeline", missing("No schedule: no timeline."))
-    steps = files.makespan
-    head = "".join(f"<th>{t + 1}</th>" for t in range(steps))
+    events = files.events
+    # column k: from event k-1 to event k (in unit steps, step k), as the slider's frame k
+    spans = list(itertools.pairwise(events))
+    if files.seconds:
+        head = "".join(f'<th title="{a} s to {b} s">{a} s</th>' for a, b in spans)
+    else:
+        head = "".join(f"<th>{b}</th>" for _, b in spans)
     body = []
     for robot, cells in rows.items():
         tds: list[str] = []
         finished = False
-        for cell in cells:
+        for a, _ in spans:
+            cell = cells[min(a, len(cells) - 1)]
             label = "" if cell.kind == FINISH and finished else cell.label()
             finished = finished or cell.kind == FINISH
             kind = {WAIT: "wait", FINISH: "finish"}.get(cell.kind, "run")
             tds.append(f'<td class="{kind}" data-step="{len(tds) + 1}">{esc(label)}</td>')
         body.append(f'<tr data-robot="{esc(robot)}"><th>{esc(robot)}</th>{"".join(tds)}</tr>')
+    unit = "s" if files.seconds else "steps"
+    use = []
+    for robot, cells in rows.items():
+        kinds = [c.kind for c in cells]
+        busy = sum(1 for k in kinds if k not in (WAIT, FINISH))
+        share = f" ({100 * busy // len(kinds)} %)" if kinds else ""
+        use.append(
+            (robot, f"{busy} {unit}{share}", f"{kinds.count(WAIT)} {unit}",
+             f"{kinds.count(FINISH)} {unit}")
+        )  # fmt: skip
+    utilisation = "<h3>Robot utilisation</h3>" + table(
+        ("robot", "busy", "waiting", "idle after its last operation"), use, "utilisation"
+    )
     return section(
         "timeline",
         "Timeline",
-        (
-            '<p class="muted">What each robot does in each step, as in the paper\'s execution '
-            'panel: an operation, "Wait X" for the operation whose end lets its next one start, '
-            "or Finish.</p>"
+        utilisation
+        + (
+            '<p class="muted">What each robot does '
+            + (
+                "from each event (an operation starts or ends) to the next"
+                if files.seconds
+                else "in each step"
+            )
+            + ', as in the paper\'s execution panel: an operation, "Wait X" for the operation '
+            "whose end lets its next one start, or Finish.</p>"
             f'<table class="timeline"><thead><tr><th>robot</th>{head}</tr></thead>'
             f"<tbody>{''.join(body)}</tbody></table>"
         ),

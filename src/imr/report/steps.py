@@ -18,10 +18,14 @@ def state_section(files: RunFiles, drawing: CellDrawing | None, states: list[Ste
         return section("state", "Step by step", missing("No scene.json: no states to show."))
     ops, allocation = files.operations, files.allocation
     frames = []
-    for s in states:
+    shown = _at_events(files, states)
+    for n, s in enumerate(shown):
         frames.append(
             {
-                "label": _step_label(s, len(states) - 1),
+                "t": s.step,
+                "label": _time_label(s, n, len(shown) - 1)
+                if files.seconds
+                else _step_label(s, len(states) - 1),
                 "markers": {
                     w: [round(x, 1), round(y, 1), drawing.fill(s, w)]
                     for w, (x, y) in drawing.markers(s).items()
@@ -31,7 +35,8 @@ def state_section(files: RunFiles, drawing: CellDrawing | None, states: list[Ste
                 "panel": _panel(s, ops, allocation, first_error(files) if s.failed else None),
             }
         )
-    last = len(states) - 1
+    last = len(frames) - 1
+    unit = "event" if files.seconds else "step"
     controls = (
         f'<div class="controls"><button type="button" id="step-prev">◀</button>'
         f'<input type="range" id="step-slider" min="0" max="{last}" value="0" step="1">'
@@ -43,9 +48,9 @@ def state_section(files: RunFiles, drawing: CellDrawing | None, states: list[Ste
         "Step by step",
         "\n".join(
             [
-                f'<p class="muted">The cell after each step, from {esc(source_of(files))}. Drag '
-                "the slider (or use the arrow keys). A filled disc is a processed workpiece; lines "
-                "show the robots at work in the step.</p>",
+                f'<p class="muted">The cell after each {unit}, from {esc(source_of(files))}. '
+                "Drag the slider (or use the arrow keys). A filled disc is a processed workpiece; "
+                f"lines show the robots at work in the {unit}.</p>",
                 controls,
                 '<div class="state-view"><div class="figure">'
                 f"{drawing.svg(states[0], 'state-cell')}</div>"
@@ -54,6 +59,25 @@ def state_section(files: RunFiles, drawing: CellDrawing | None, states: list[Ste
             ]
         ),
     )
+
+
+def _at_events(files: RunFiles, states: list[StepState]) -> list[StepState]:
+    """The states the slider stops at: every step, or in seconds each event (an operation
+    starts or ends), and any later state the trace reaches (a failure past the plan)."""
+    if not files.seconds:
+        return states
+    times = set(files.events) | {s.step for s in states if s.failed}
+    times.add(states[-1].step)
+    return [s for s in states if s.step in times]
+
+
+def _time_label(s: StepState, n: int, last: int) -> str:
+    note = (
+        " — the program failed here"
+        if s.failed
+        else (" — not reached: the program stopped earlier" if not s.reached else "")
+    )
+    return f"At {s.step} s (event {n} of {last}){note}"
 
 
 def _step_label(s: StepState, last: int) -> str:
@@ -92,7 +116,7 @@ def _panel(
     events = "".join(f"<li>{esc(e)}</li>" for e in s.events[:40])
     failure = f'<p class="error-note">✘ {esc(error)}</p>' if error else ""
     return (
-        f"{failure}<p><b>Running in this step:</b> {esc(running or 'nothing')}</p>"
+        f"{failure}<p><b>Running now:</b> {esc(running or 'nothing')}</p>"
         f"<table><thead><tr><th>workpiece</th><th>where</th><th>processed</th></tr></thead>"
         f"<tbody>{wp_rows}</tbody></table>"
         f"<table><thead><tr><th>robot</th><th>holds</th></tr></thead><tbody>{robot_rows}"

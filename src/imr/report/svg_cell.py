@@ -24,6 +24,8 @@ from imr.report.states import ROBOT, StepState
 from imr.scene.models import Scene
 
 WP_R, WP_GAP, PER_ROW = 8.0, 20.0, 5
+ROW_GAP = 32.0  # a disc and its label below it
+CHAR_W = 6.2  # px per character of a 10 px label
 
 
 @dataclass
@@ -51,11 +53,17 @@ class CellDrawing:
                     )
         return {
             m: (
-                max(104.0, min(most[m], PER_ROW) * WP_GAP + 24),
-                42.0 + ((most[m] - 1) // PER_ROW + 1) * WP_GAP,
+                max(104.0, min(most[m], PER_ROW) * self.gap + 24),
+                42.0 + ((most[m] - 1) // PER_ROW + 1) * ROW_GAP,
             )
             for m in most
         }
+
+    @cached_property
+    def gap(self) -> float:
+        """Room between two workpiece discs side by side: enough for their labels."""
+        longest = max((len(w.id) for w in self.scene.workpieces), default=1)
+        return max(WP_GAP, CHAR_W * longest + 8)
 
     def robot_colour(self, rid: str) -> str:
         return colour(ROBOT_COLOURS, [r.id for r in self.scene.robots].index(rid))
@@ -82,14 +90,14 @@ class CellDrawing:
                     x, y = self.machine_px(where)
                     n = min(len(members), PER_ROW)
                     out[wid] = (
-                        x - (n - 1) * WP_GAP / 2 + (i % PER_ROW) * WP_GAP,
-                        y + 6 + (i // PER_ROW) * WP_GAP,
+                        x - (n - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
+                        y + 6 + (i // PER_ROW) * ROW_GAP,
                     )
                 elif where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
                     x, y = self.robot_px(where[len(ROBOT) :])
-                    out[wid] = (x + 24 + i * WP_GAP, y - 18)
+                    out[wid] = (x + 24 + i * self.gap, y - 18)
                 else:
-                    out[wid] = (14 + i * WP_GAP, 14.0)
+                    out[wid] = (14 + i * self.gap, 14.0)
         return out
 
     def fill(self, state: StepState, wid: str) -> str:

@@ -161,14 +161,31 @@ def legend(kinds: Iterable[str]) -> str:
     return '<p class="legend">' + " ".join(items) + "</p>"
 
 
-def gantt_svg(rows: list[dict[str, Any]], makespan: int) -> str:
+GANTT_WIDTH = 1100.0  # px: what a report page shows without scrolling
+
+
+def nice_ticks(span: int, most: int = 12) -> int:
+    """A round tick interval (1, 2, 5, 10, 20, 25, 50, ...) giving at most `most` ticks."""
+    for unit in (1, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500, 1000, 2000, 5000):
+        if span / unit <= most:
+            return unit
+    return max(1, span // most)
+
+
+def gantt_svg(rows: list[dict[str, Any]], makespan: int, seconds: bool = False) -> str:
     """The schedule by robot (operations without one on their machine's row), a bar per
-    operation coloured by workpiece, and a cursor the step slider moves."""
+    operation coloured by workpiece, and a cursor the step slider moves. In seconds it
+    fits the page (about 1,100 px) with round ticks; in unit steps each step is a column."""
     lane = {id(r): str(r.get("robot") or r.get("machine_1")) for r in rows}
     names = sorted(set(lane.values()))
     workpieces = list(dict.fromkeys(str(r.get("workpiece")) for r in rows))
-    step = max(26.0, min(64.0, 900.0 / max(makespan, 1)))
     left, top, h = 92.0, 12.0, 30.0
+    if seconds:
+        step = (GANTT_WIDTH - left - 20) / max(makespan, 1)
+        every = nice_ticks(makespan)
+    else:
+        step = max(26.0, min(64.0, 900.0 / max(makespan, 1)))
+        every = max(1, makespan // 30)
     width, height = left + step * max(makespan, 1) + 20, top + h * len(names) + 30
     parts = [
         f'<svg id="gantt" xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {width:.0f} '
@@ -182,13 +199,18 @@ def gantt_svg(rows: list[dict[str, Any]], makespan: int) -> str:
             f'</text><line x1="{left}" x2="{width - 20:.0f}" y1="{y + h:.1f}" '
             f'y2="{y + h:.1f}" stroke="#e0e0e0"/>'
         )
-    every = max(1, makespan // 30)
-    for t in range(0, makespan + 1, every):
+    ticks = [*range(0, makespan + 1, every)]
+    if seconds and ticks[-1] != makespan:
+        if len(ticks) > 1 and makespan - ticks[-1] < 0.6 * every:
+            ticks.pop()  # too close to the end to be read beside it
+        ticks.append(makespan)  # the axis ends at the cycle time, labelled
+    for t in ticks:
         x = left + t * step
+        label = f"{t} s" if seconds and t == makespan else str(t)
         parts.append(
             f'<line x1="{x:.1f}" x2="{x:.1f}" y1="{top}" y2="{top + h * len(names):.1f}" '
             f'stroke="#bdbdbd" stroke-dasharray="2 3"/><text x="{x:.1f}" '
-            f'y="{height - 10:.1f}" class="gt-tick">{t}</text>'
+            f'y="{height - 10:.1f}" class="gt-tick" data-t="{t}">{label}</text>'
         )
     for r in rows:
         y = top + names.index(lane[id(r)]) * h + 3
@@ -196,12 +218,19 @@ def gantt_svg(rows: list[dict[str, Any]], makespan: int) -> str:
         w = (int(r["end"]) - int(r["start"])) * step
         c = colour(WORKPIECE_COLOURS, workpieces.index(str(r.get("workpiece"))))
         what = f"{r.get('type')} {r.get('workpiece')}"
-        tip = f"{r['operation']}: {what}, steps {r['start']} to {r['end']}"
+        span = "s" if seconds else "steps"
+        tip = f"{r['operation']}: {what}, {span} {r['start']} to {r['end']}"
         parts.append(
             f'<g class="bar" data-op="{esc(r["operation"])}"><title>{esc(tip)}</title>'
             f'<rect x="{x:.1f}" y="{y:.1f}" width="{w:.1f}" height="{h - 6}" rx="3" '
-            f'fill="{c}" fill-opacity="0.85" stroke="#212121"/><text x="{x + w / 2:.1f}" '
-            f'y="{y + (h - 6) / 2:.1f}" class="gt-op">{esc(r["operation"])}</text></g>'
+            f'fill="{c}" fill-opacity="0.85" stroke="#212121"/>'
+            + (
+                f'<text x="{x + w / 2:.1f}" y="{y + (h - 6) / 2:.1f}" class="gt-op">'
+                f"{esc(r['operation'])}</text>"
+                if w >= 7 * len(str(r["operation"])) + 4  # a label only where it fits
+                else ""
+            )
+            + "</g>"
         )
     parts.append(
         f'<line id="gantt-cursor" data-left="{left}" data-step="{step}" x1="{left}" '

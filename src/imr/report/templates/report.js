@@ -43,7 +43,8 @@
       cells[c].classList.toggle("now", cells[c].getAttribute("data-step") === String(k));
     }
     if (cursor) {
-      var x = parseFloat(cursor.getAttribute("data-left")) + k * parseFloat(cursor.getAttribute("data-step"));
+      var t = (f.t !== undefined) ? f.t : k;  // a timed run: the frame's time in seconds
+      var x = parseFloat(cursor.getAttribute("data-left")) + t * parseFloat(cursor.getAttribute("data-step"));
       cursor.setAttribute("x1", x); cursor.setAttribute("x2", x);
     }
   }
