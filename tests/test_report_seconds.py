@@ -69,6 +69,13 @@ def test_a_timed_report_at_1400_px(browser: Any, tmp_path: Path) -> None:
     )
     assert len(labels) > 10 and _overlaps(labels) == []
     assert "Robot utilisation" in (page.text_content("#timeline") or "")
+    page.click("#gantt-zoom button[data-zoom='4']")  # detail: the chart widens, axis and all
+    zoomed = page.locator("#gantt").bounding_box()
+    assert zoomed is not None and zoomed["width"] > 4000
+    assert page.locator(f"#gantt text.gt-tick[data-t='{makespan}']").count() == 1
+    page.click("#gantt-zoom button[data-zoom='1']")
+    page.screenshot(path=str(tmp_path / "report.png"), full_page=True)
+    assert (tmp_path / "report.png").stat().st_size > 50_000
     page.close()
 
 

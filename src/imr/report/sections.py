@@ -198,7 +198,18 @@ def schedule_section(files: RunFiles) -> str:
         "\n".join(
             [
                 f'<p id="makespan" data-makespan="{esc(sched.get("makespan"))}">{esc(line)}</p>',
-                '<div class="figure">'
+                (
+                    '<p class="controls" id="gantt-zoom">zoom: '
+                    + " ".join(
+                        f'<button type="button" data-zoom="{z}">'
+                        f"{'fit' if z == 1 else f'&times;{z}'}</button>"
+                        for z in (1, 2, 4, 8)
+                    )
+                    + "</p>"
+                    if files.seconds
+                    else ""
+                )
+                + '<div class="figure" id="gantt-box">'
                 + gantt_svg(files.rows, files.makespan, files.seconds)
                 + "</div>",
                 table(
@@ -268,7 +279,7 @@ def timeline_section(files: RunFiles) -> str:
             )
             + ', as in the paper\'s execution panel: an operation, "Wait X" for the operation '
             "whose end lets its next one start, or Finish.</p>"
-            f'<table class="timeline"><thead><tr><th>robot</th>{head}</tr></thead>'
-            f"<tbody>{''.join(body)}</tbody></table>"
+            f'<div class="figure"><table class="timeline"><thead><tr><th>robot</th>{head}'
+            f"</tr></thead><tbody>{''.join(body)}</tbody></table></div>"
         ),
     )

@@ -60,3 +60,20 @@
   document.getElementById("step-next").addEventListener("click", function () { go(parseInt(slider.value, 10) + 1); });
   show(parseInt(slider.value, 10) || 0);
 }());
+
+// The Gantt's zoom (timed runs): the chart widens inside its scroll box, axis and all.
+(function () {
+  "use strict";
+  var bar = document.getElementById("gantt-zoom");
+  var svg = document.getElementById("gantt");
+  if (!bar || !svg) { return; }
+  var base = parseFloat(svg.getAttribute("width"));
+  var height = parseFloat(svg.getAttribute("height"));
+  bar.addEventListener("click", function (event) {
+    var z = parseFloat(event.target.getAttribute("data-zoom"));
+    if (!z) { return; }
+    svg.setAttribute("width", String(base * z));
+    svg.setAttribute("height", String(height));
+    svg.setAttribute("preserveAspectRatio", "none");
+  });
+}());
