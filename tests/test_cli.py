@@ -491,3 +491,85 @@ def test_every_commands_help_names_only_the_arguments_it_has() -> None:
             assert not wrong, f"imr {name} --{param.name}: help names {wrong}, not its arguments"
             checked += 1
     assert checked > 50
+
+
+# -- files, options and odd scenes: one line, never a traceback (issue 27) ---------------
+
+
+def _no_traceback(result: Result) -> None:
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+def test_output_places_that_cannot_be_written_are_one_line_each(
+    invoke: Any, tmp_path: Path
+) -> None:
+    a_file = tmp_path / "afile"
+    a_file.write_text("x")
+    for out, words in (
+        (str(a_file), "not a folder"),
+        (str(a_file / "sub"), "a part of the path is a file"),
+        ("/proc/imr-nowhere", "cannot make the output folder"),
+    ):
+        result = invoke("run", "--example", "polishing", "--out", out)
+        _no_traceback(result)
+        assert result.exit_code == 1 and words in result.stderr, (out, result.stderr)
+        assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_binary_program_is_refused_by_name(invoke: Any, tmp_path: Path) -> None:
+    program = tmp_path / "bin.py"
+    program.write_bytes(b"\x00\xff\xfe")
+    example = ROOT / "src" / "imr" / "examples" / "polishing"
+    result = invoke(
+        "execute", str(example / "scene.json"), str(example / "plan.json"), str(program)
+    )
+    _no_traceback(result)
+    assert result.exit_code == 1 and "bin.py: not a text file" in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("spec", "words"),
+    [("O99:detect_object", "no operation 'O99'"), ("O4:detect_object#0", "counts calls from 1"),
+     ("O4:detect_object#9", "no such call happened")],
+)  # fmt: skip
+def test_a_fault_that_cannot_fire_is_refused(invoke: Any, spec: str, words: str) -> None:
+    result = invoke("run", "--example", "polishing", "--fail", spec)
+    _no_traceback(result)
+    assert result.exit_code == 1 and words in result.stderr, result.stderr
+
+
+def test_nan_and_infinite_numbers_are_refused_by_the_schema(invoke: Any, tmp_path: Path) -> None:
+    scene = json.loads((ROOT / "src/imr/examples/polishing-timed/scene.json").read_text())
+    scene["machines"][0]["position"] = [float("nan"), 0.0]
+    scene["robots"][0]["speed"] = float("inf")
+    path = tmp_path / "nan.json"
+    path.write_text(json.dumps(scene))
+    result = invoke("validate", str(path))
+    assert result.exit_code == 1
+    assert "machines[0].position[0]: Input should be a finite number" in result.stderr
+    assert "robots[0].speed: Input should be a finite number" in result.stderr
+
+
+def test_a_scene_whose_ids_hold_an_emoji_runs_end_to_end(invoke: Any, tmp_path: Path) -> None:
+    text = (ROOT / "src/imr/examples/polishing/scene.json").read_text()
+    path = tmp_path / "emoji.json"
+    path.write_text(text.replace('"W1"', '"W\U0001f600"'), encoding="utf-8")
+    out = tmp_path / "run"
+    ask = "Polish all workpieces and place them on the conveyor belt."
+    result = invoke("run", str(path), ask, "--out", str(out))
+    assert result.exit_code == 0, result.output
+    assert "goal reached: 6/6" in result.stdout
+    assert "W\U0001f600" in (out / "program.py").read_text(encoding="utf-8")
+    assert "W\U0001f600" in (out / "report.html").read_text(encoding="utf-8")
+
+
+def test_an_empty_path_option_is_a_usage_error() -> None:
+    completed = subprocess.run(
+        [sys.executable, "-m", "imr.cli", "run", "--example", "polishing", "--out", ""],
+        capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert completed.returncode == 2
+    assert (
+        completed.stderr.strip() == "error: --out is empty: give a path (or leave the option out)"
+    )

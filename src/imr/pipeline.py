@@ -10,7 +10,7 @@ from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from typing import Any
 
-from imr.errors import GoalsError, ImrError, InstructionError, Problem
+from imr.errors import GoalsError, ImrError, InstructionError, Problem, UserError
 from imr.execution import ExecutionResult, StopRecord, execute
 from imr.goals import GoalSpec, compile_goals, describe
 from imr.graph import DisjunctiveGraph, build_graph
@@ -145,6 +145,16 @@ class RunResult:
         }
 
 
+def _check_faults_name_operations(faults: FaultPlan | None, plan: TaskPlan) -> None:
+    """A fault on an operation the plan does not have could never fire: refuse it."""
+    ops = [op.id for op in plan.operations]
+    for fault in faults.at if faults is not None else ():
+        if fault.operation not in ops:
+            shown = ", ".join(ops[:12]) + (" ..." if len(ops) > 12 else "")
+            raise UserError(f"--fail {fault}: the plan has no operation {fault.operation!r} "
+                            f"(its operations: {shown})")  # fmt: skip
+
+
 def _stop_summary(stop: StopRecord) -> dict[str, Any]:
     return {
         "fault": stop.fault.sentence(),
@@ -256,6 +266,13 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
         )
         result.program = generate(opts.generator, inputs)[1]
     with _stage(result, "execute", progress):
+        _check_faults_name_operations(opts.faults, result.planned.plan)
         result.execution = execute(
             scene, result.f, result.program, None, opts.faults, opts.on_fault, opts.start
         )
+        if opts.faults is not None and opts.faults.at and result.execution.stop is None:
+            asked = ", ".join(str(f) for f in opts.faults.at)
+            raise UserError(
+                f"--fail {asked}: no such call happened in the run (the operation makes no "
+                "such call, or fewer of them); see the program's calls in program.py"
+            )

@@ -13,6 +13,7 @@ character). Add a command to its module and a line here.
 from __future__ import annotations
 
 import importlib
+import itertools
 import sys
 from typing import Any, NamedTuple
 
@@ -138,8 +139,29 @@ def index_text() -> str:
     return "\n".join(lines) + "\n"
 
 
+#: Options that name a file or folder: an empty value would silently mean "here".
+PATH_OPTIONS = frozenset(
+    ("--out", "-o", "--dot", "--gantt", "--cache", "--goals", "--plan", "--tree", "--model-file")
+)
+
+
+def _empty_path(args: list[str]) -> str | None:
+    for option, value in itertools.pairwise(args):
+        if option in PATH_OPTIONS and not value.strip():
+            return option
+    for arg in args:
+        name, eq, value = arg.partition("=")
+        if eq and name in PATH_OPTIONS and not value.strip():
+            return name
+    return None
+
+
 def main() -> None:
     args = sys.argv[1:]
+    empty = _empty_path(args)
+    if empty is not None:
+        sys.stderr.write(f"error: {empty} is empty: give a path (or leave the option out)\n")
+        raise SystemExit(2)
     if args in ([], ["--help"]):
         sys.stdout.write(index_text())
         raise SystemExit(0 if args else 2)  # as click does: no command is a usage error

@@ -26,6 +26,7 @@ from imr.bench.runner import TaskRecord, run_bench
 from imr.cli.core import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.errors import UserError
+from imr.files import folder, write_text
 from imr.llm import OpenAIBackend
 from imr.report.bench_html import build_bench_report
 
@@ -143,11 +144,11 @@ def bench(
     if len(methods) > 1:  # Table I (or II with --ablations), the paper's figures beside ours
         out.print("\n" + markdown_table(records, paper, note), markup=False)
     if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "records.jsonl").write_text("".join(r.model_dump_json() + "\n" for r in records))
-        (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
+        out_dir = folder(out_dir)
+        write_text(out_dir / "records.jsonl", "".join(r.model_dump_json() + "\n" for r in records))
+        write_text(out_dir / "summary.json", json.dumps(summarize(records), indent=2) + "\n")
         table = markdown_table(records, paper, note)
-        (out_dir / "table.md").write_text(table + "\n" + usage_table(records))
+        write_text(out_dir / "table.md", table + "\n" + usage_table(records))
         sr_chart(records, out_dir / "sr.png")
         build_bench_report(out_dir, paper, "II" if ablations else "I")
         files = "records.jsonl, summary.json, table.md, sr.png, report.html"

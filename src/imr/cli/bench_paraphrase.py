@@ -11,6 +11,7 @@ from imr.bench.paraphrase import Outcome, batch_names, load_batch, run_paraphras
 from imr.bench.paraphrase.runner import ParaphraseRecord, by_style
 from imr.cli.core import err, out
 from imr.errors import UserError
+from imr.files import folder, write_text
 from imr.llm import LLM
 from imr.planners import PLANNERS
 
@@ -68,7 +69,7 @@ def bench_paraphrase(
         ):
             out.print(f"  {r.outcome.value.upper()} {r.method} {r.task}: {r.reason}", markup=False)
     if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "records.jsonl").write_text("".join(r.model_dump_json() + "\n" for r in records))
-        (out_dir / "summary.json").write_text(json.dumps(summarize(records), indent=2) + "\n")
+        out_dir = folder(out_dir)
+        write_text(out_dir / "records.jsonl", "".join(r.model_dump_json() + "\n" for r in records))
+        write_text(out_dir / "summary.json", json.dumps(summarize(records), indent=2) + "\n")
         out.print(f"wrote records.jsonl and summary.json to {out_dir}")

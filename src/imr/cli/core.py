@@ -8,6 +8,7 @@ stopped safely on a fault (injected with --fail; `imr resume` finishes it).
 from __future__ import annotations
 
 import functools
+import sqlite3
 from collections.abc import Callable
 from contextlib import AbstractContextManager, ExitStack
 from contextvars import ContextVar
@@ -18,6 +19,7 @@ from rich.console import Console
 
 from imr.cli import APP_SETTINGS
 from imr.errors import ImrError, InputError, InternalError, UserError
+from imr.files import describe
 
 app = typer.Typer(**APP_SETTINGS)
 
@@ -32,6 +34,7 @@ out = Console(highlight=False, soft_wrap=True)
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 
 EXIT_INPUT, EXIT_NO_SCHEDULE, EXIT_INTERNAL, EXIT_STOPPED = 1, 3, 4, 5
+EXIT_INTERRUPTED = 130  # Ctrl-C, as shells report a SIGINT
 
 P = ParamSpec("P")
 R = TypeVar("R")
@@ -80,5 +83,18 @@ def friendly(command: Callable[P, R]) -> Callable[P, R]:
         except ImrError as exc:
             err.print(f"error: {exc}", markup=False)
             raise typer.Exit(EXIT_INPUT) from None
+        except OSError as exc:  # a file the command touched: the path and what to do
+            err.print(f"error: {describe(exc)}", markup=False)
+            raise typer.Exit(EXIT_INPUT) from None
+        except sqlite3.Error as exc:  # the LLM response cache
+            err.print(
+                f"error: the response cache cannot be used ({exc}); give another --cache file "
+                "or --no-cache",
+                markup=False,
+            )
+            raise typer.Exit(EXIT_INPUT) from None
+        except KeyboardInterrupt:
+            err.print("interrupted", markup=False)
+            raise typer.Exit(EXIT_INTERRUPTED) from None
 
     return wrapper

@@ -23,6 +23,7 @@ from imr.cli.scheduling import (
 )
 from imr.errors import UserError
 from imr.execution import ExecutionResult, execute
+from imr.files import read_text
 
 
 def _trace_table(result: ExecutionResult) -> Table:
@@ -53,7 +54,7 @@ def execute_command(
     if program is None:
         raise UserError("give SCENE, PLAN and PROGRAM files, or --example NAME")
     try:
-        source = program.read_text(encoding="utf-8")
+        source = read_text(program, "program")
     except OSError as exc:
         raise UserError(f"{program}: cannot read the program ({exc.strerror})") from None
     loaded, graph = load_inputs(scene, plan, example, flexible=False)

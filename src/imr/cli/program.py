@@ -20,6 +20,7 @@ from imr.cli.scheduling import (
 )
 from imr.examples import example_file
 from imr.execution import execute
+from imr.files import write_text
 from imr.plan import load_plan
 from imr.plan.effects import plan_effects
 from imr.process_tree import load_tree
@@ -63,7 +64,7 @@ def program_command(
     )
     _, source = generate(generator, inputs)
     if output is not None:
-        output.write_text(source, encoding="utf-8")
+        write_text(output, source)
     else:
         out.print(source, markup=False, highlight=False)
     result = execute(loaded, f, source)

@@ -20,6 +20,7 @@ from imr.cli.fault_options import (
     print_stop,
 )
 from imr.cli.scheduling import SolverName, SolverOpt
+from imr.files import folder, write_text
 from imr.pipeline import RunOptions
 from imr.report.tables import schedule_view
 from imr.resume import ResumeResult, resume
@@ -93,15 +94,15 @@ def _write(result: ResumeResult, out_dir: Path) -> None:
     from imr.report.html import build_report
     from imr.report.run_files import write_run
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "resume.json").write_text(json.dumps(result.summary(), indent=2) + "\n")
+    out_dir = folder(out_dir)
+    write_text(out_dir / "resume.json", json.dumps(result.summary(), indent=2) + "\n")
     if result.run is not None:
         written = write_run(result.run, out_dir)
     else:
         state = {"final_state": result.execution.final_state, "goal": [], "reached": [],
                  "missed": [], "executable": result.execution.executable,
                  "error": None, "status": result.execution.status}  # fmt: skip
-        (out_dir / "status.json").write_text(json.dumps(state, indent=2) + "\n")
-        (out_dir / "scene.json").write_text(result.point.scene.model_dump_json(indent=2))
+        write_text(out_dir / "status.json", json.dumps(state, indent=2) + "\n")
+        write_text(out_dir / "scene.json", result.point.scene.model_dump_json(indent=2))
         written = [build_report(out_dir)]
     out.print(f"wrote {len(written) + 1} files to {out_dir}")

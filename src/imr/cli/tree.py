@@ -10,6 +10,7 @@ import typer
 from imr.cli.core import app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, backend
 from imr.errors import UserError
+from imr.files import write_text
 from imr.process_tree import default_tree_path, load_tree
 from imr.process_tree.render import rich_tree, tree_to_dot
 from imr.process_tree.synthesis import synthesize_tree
@@ -46,7 +47,7 @@ def show_tree(
     loaded = load_tree(tree or default_tree_path())
     out.print(rich_tree(loaded, snippets=snippets))
     if dot is not None:
-        dot.write_text(tree_to_dot(loaded), encoding="utf-8")
+        write_text(dot, tree_to_dot(loaded))
         out.print(f"DOT written to {dot}")
 
 
@@ -73,6 +74,6 @@ def synthesize(
             err.print(f"answer {i}: {problem}", markup=False)
     if report.tree is None:
         raise UserError(report.summary())
-    output.write_text(report.tree.model_dump_json(indent=2) + "\n", encoding="utf-8")
+    write_text(output, report.tree.model_dump_json(indent=2) + "\n")
     out.print(rich_tree(report.tree))
     out.print(f"{report.summary()}; written to {output}. Check it by hand before using it.")

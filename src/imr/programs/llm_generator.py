@@ -57,7 +57,7 @@ def operations_listing(plan: TaskPlan, allocation: Mapping[str, str]) -> str:
             repr(op.machine_1) if op.machine_2 is None else f"{op.machine_1!r} to {op.machine_2!r}"
         )
         args = [TYPE_LABEL[op.type.value], op.workpiece, op.machine_1, op.machine_2, robot]
-        call = ", ".join("None" if a is None else json.dumps(a) for a in args)
+        call = ", ".join("None" if a is None else json.dumps(a, ensure_ascii=False) for a in args)
         lines.append(
             f"{i + 1}. {op.id}: {op.type.value} {op.workpiece} at {where} by {robot!r}"
             f" -> operation{i + 1}({call})"

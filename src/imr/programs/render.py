@@ -51,7 +51,7 @@ def render_program(p: Program) -> str:
 
 
 def _literal(value: str | None) -> str:
-    return "None" if value is None else json.dumps(value)
+    return "None" if value is None else json.dumps(value, ensure_ascii=False)
 
 
 def _segments(source_lines: list[str], fn: ast.FunctionDef) -> tuple[list[int], list[Segment]]:

@@ -14,6 +14,7 @@ from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyBboxPatch, Polygon
 
+from imr.files import write_with
 from imr.report.layout import (
     ARC_COLOURS,
     NODE_FILL,
@@ -91,7 +92,7 @@ def cell_png(drawing: CellDrawing, path: Path) -> Path:
                 )
             )
             ax.text(x, y + 17, wid, ha="center", va="center", fontsize=6)
-    fig.savefig(path, dpi=DPI)
+    write_with(path, lambda to: fig.savefig(to, dpi=DPI))
     return path
 
 
@@ -144,7 +145,7 @@ def graph_png(doc: dict[str, Any], which: str, allocation: dict[str, str], path:
             ax.text(x, y + 8, short(robot), ha="center", va="center", fontsize=5.5, zorder=4)
     for i, wp in enumerate(layout.rows):
         ax.text(4, layout.row_y(i), wp, ha="left", va="center", fontsize=7)
-    fig.savefig(path, dpi=DPI)
+    write_with(path, lambda to: fig.savefig(to, dpi=DPI))
     return path
 
 

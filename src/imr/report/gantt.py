@@ -10,6 +10,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from imr.errors import UserError
+from imr.files import folder, write_with
 from imr.graph.model import DisjunctiveGraph
 from imr.schedules import Schedule
 
@@ -64,6 +65,6 @@ def write_gantt(
     ax.set_title(title or f"{graph.name or 'schedule'}: {span}")
     ax.grid(axis="x", linestyle=":", alpha=0.6)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    folder(path.parent)
+    write_with(path, lambda to: fig.savefig(to, dpi=120))
     return path

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from imr.files import write_text
 from imr.report.faults import fault_section, has_fault_section
 from imr.report.figures import write_figures
 from imr.report.htmlkit import page
@@ -62,5 +63,5 @@ def build_report(run_dir: Path, figures: bool = True) -> Path:
         write_figures(files, drawing, run_dir)
     title = f"imr run report: {files.summary.get('scene') or run_dir.name}"
     path = run_dir / "report.html"
-    path.write_text(page(title, nav, "\n".join(body)), encoding="utf-8")
+    write_text(path, page(title, nav, "\n".join(body)))
     return path

@@ -11,6 +11,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from imr.files import folder, write_text
 from imr.graph.build import timed_plan
 from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot, schedule_rows
 from imr.pipeline import RunResult
@@ -21,8 +22,7 @@ from imr.report.html import FIGURES, build_report
 
 
 def _dump(path: Path, data: Any) -> Path:
-    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-    return path
+    return write_text(path, json.dumps(data, indent=2, ensure_ascii=False) + "\n")
 
 
 def plan_json(plan: TaskPlan) -> dict[str, Any]:
@@ -42,21 +42,20 @@ def write_readings(result: RunResult, out: Path) -> list[Path]:
     readings = getattr(result.error, "readings", ())
     if not readings:
         return []
-    folder = out / "readings"
-    folder.mkdir(exist_ok=True)
-    for stale in folder.glob("*.goals.json"):
+    place = folder(out / "readings")
+    for stale in place.glob("*.goals.json"):
         stale.unlink()
     return [
-        _dump(folder / f"{n}.goals.json", r.goals.model_dump(mode="json", exclude_defaults=True))
+        _dump(place / f"{n}.goals.json", r.goals.model_dump(mode="json", exclude_defaults=True))
         for n, r in enumerate(readings, 1)
     ]
 
 
 def write_run(result: RunResult, out: Path) -> list[Path]:
     """Write what the run produced (as far as it got) and return the paths."""
-    out.mkdir(parents=True, exist_ok=True)
+    out = folder(out)
     written = [_dump(out / "summary.json", result.summary())]
-    (out / "instruction.txt").write_text(result.instruction + "\n", encoding="utf-8")
+    write_text(out / "instruction.txt", result.instruction + "\n")
     written.append(_dump(out / "scene.json", result.scene.model_dump(mode="json")))
     if result.understood is not None:
         written.append(_dump(out / "goals.json", result.understood.model_dump(mode="json")))
@@ -68,16 +67,16 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
         written.append(_dump(out / "plan.json", plan_json(plan)))
     if result.graph is not None:
         written.append(_dump(out / "graph.json", graph_to_json(result.graph, result.f)))
-        (out / "graph.dot").write_text(_graph_dot(result), encoding="utf-8")
+        write_text(out / "graph.dot", _graph_dot(result))
         written.append(out / "graph.dot")
     if result.solved is not None and result.f is not None:
         schedule = result.solved.to_json() | {"schedule": schedule_rows(result.f)}
         written.append(_dump(out / "schedule.json", schedule))
-        (out / "schedule_graph.dot").write_text(schedule_graph_to_dot(result.f), encoding="utf-8")
+        write_text(out / "schedule_graph.dot", schedule_graph_to_dot(result.f))
         written.append(out / "schedule_graph.dot")
         written.append(write_gantt(result.f.graph, result.f.schedule, out / "gantt.png"))
     if result.program is not None:
-        (out / "program.py").write_text(result.program, encoding="utf-8")
+        write_text(out / "program.py", result.program)
         written.append(out / "program.py")
         tree = result.options.tree or default_tree()
         written.append(_dump(out / "tree.json", tree.model_dump(mode="json")))

@@ -45,7 +45,7 @@ Position = tuple[float, float]
 class Strict(BaseModel):
     """Base for input models: unknown fields are errors, instances are immutable."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Robot(Strict):

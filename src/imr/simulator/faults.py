@@ -92,7 +92,10 @@ def parse_fault(text: str) -> FaultAt:
         except ValueError:
             names = ", ".join(k.value for k in FaultKind)
             raise UserError(f"--fail {text!r}: no fault kind {match['kind']!r} ({names})") from None
-    return FaultAt(match["op"], skill, int(match["n"] or 1), kind)
+    occurrence = int(match["n"] or 1)
+    if occurrence < 1:
+        raise UserError(f"--fail {text!r}: #N counts calls from 1 (#1 is the first)")
+    return FaultAt(match["op"], skill, occurrence, kind)
 
 
 @dataclass(frozen=True)
