@@ -573,3 +573,21 @@ def test_an_empty_path_option_is_a_usage_error() -> None:
     assert (
         completed.stderr.strip() == "error: --out is empty: give a path (or leave the option out)"
     )
+
+
+@pytest.mark.parametrize(
+    ("args", "code", "words"),
+    [
+        (["bench", "list", "--tier", "foo"], 1, "choose one of: all, single, simple, complex"),
+        (["bench", "list", "--tier", "paraphrase"], 1, "imr bench --tier paraphrase"),
+        (["serve", "--port", "70000"], 2, "less than or equal to 65535"),
+        (["schedule", "--example", "polishing", "--workers", "99999999999999999999"], 2, "64"),
+        (["schedule", "--example", "polishing", "--time-limit", "nan"], 2, "not a time limit"),
+    ],
+)
+def test_option_values_are_checked_with_the_valid_choices(
+    invoke: Any, args: list[str], code: int, words: str
+) -> None:
+    result = invoke(*args)
+    _no_traceback(result)
+    assert result.exit_code == code and words in plain(result.output), result.output

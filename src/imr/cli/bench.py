@@ -161,6 +161,13 @@ def list_tasks(
     tier: Annotated[str, typer.Option(help="single, simple, complex or all.")] = "all",
 ) -> None:
     """List the tasks: id, tier, scene, operations, optimal makespan, instruction."""
+    if tier == "paraphrase":
+        raise UserError(
+            "imr bench list shows IMR-Bench's tasks; the paraphrase tier's run with "
+            "imr bench --tier paraphrase"
+        )
+    if tier not in ("all", *TIERS):
+        raise UserError(f"unknown tier {tier!r}; choose one of: all, {', '.join(TIERS)}")
     dataset = load_dataset()
     table = Table(title=f"IMR-Bench: {len(dataset.tasks)} tasks, {len(dataset.scenes)} scenes")
     for col in ("task", "tier", "scene", "ops", "TS", "instruction"):

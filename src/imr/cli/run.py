@@ -31,7 +31,7 @@ from imr.cli.fault_options import (
     print_stop,
 )
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
-from imr.cli.scheduling import RunExampleOpt, SolverName, SolverOpt
+from imr.cli.scheduling import RunExampleOpt, SolverName, SolverOpt, finite_seconds
 from imr.errors import InputError, InternalError, UserError
 from imr.goals import describe, load_goals
 from imr.llm import OpenAIBackend
@@ -171,7 +171,9 @@ def run_command(
     solver: SolverOpt = SolverName["fifo"],
     generator: Annotated[str, typer.Option(help=f"One of: {', '.join(GENERATORS)}.")] = "tree",
     tree: Annotated[Path | None, typer.Option(help="Process tree JSON (default: bundled).")] = None,
-    time_limit: Annotated[float, typer.Option(help="Solver time limit in seconds.")] = 10.0,
+    time_limit: Annotated[
+        float, typer.Option(help="Solver time limit in seconds.", callback=finite_seconds)
+    ] = 10.0,
     out_dir: Annotated[
         Path | None, typer.Option("--out", help="Write the run's files here.")
     ] = None,

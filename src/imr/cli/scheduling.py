@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
@@ -35,8 +36,19 @@ RunExampleOpt = Annotated[
                  "INSTRUCTION."),
 ]  # fmt: skip
 SolverOpt = Annotated[SolverName, typer.Option(help="Scheduler.")]
-TimeOpt = Annotated[float, typer.Option(help="Time limit in seconds (cpsat).")]
-WorkersOpt = Annotated[int, typer.Option(help="Search workers (cpsat).")]
+
+
+def finite_seconds(value: float) -> float:
+    """A time limit: a finite number of seconds above 0."""
+    if not math.isfinite(value) or value <= 0:
+        raise typer.BadParameter(f"{value} is not a time limit; give seconds above 0, e.g. 10")
+    return value
+
+
+TimeOpt = Annotated[
+    float, typer.Option(help="Time limit in seconds (cpsat).", callback=finite_seconds)
+]
+WorkersOpt = Annotated[int, typer.Option(help="Search workers (cpsat), 1 to 64.", min=1, max=64)]
 FlexOpt = Annotated[bool, typer.Option(help="Let the solver choose every allocation.")]
 
 

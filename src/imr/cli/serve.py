@@ -24,7 +24,9 @@ def _loopback(host: str) -> bool:
 @app.command("serve")
 @friendly
 def serve_command(
-    port: Annotated[int, typer.Option(help="Port to listen on.")] = 8300,
+    port: Annotated[
+        int, typer.Option(help="Port to listen on, 0 to 65535 (0: any free one).", min=0, max=65535)
+    ] = 8300,
     host: Annotated[str, typer.Option(help="Address to bind (loopback by default).")] = "127.0.0.1",
     allow_remote: Annotated[
         bool, typer.Option(help="Allow a non-loopback --host (anyone who reaches it can run jobs).")
