@@ -135,3 +135,19 @@ def test_cpsat_keeps_the_fifo_schedule_when_it_runs_out_of_time() -> None:
     assert result.status is SolveStatus.FEASIBLE
     assert result.schedule is not None
     assert "schedule is returned" in result.message
+
+
+def test_ctrl_c_stays_with_imr_after_a_cp_sat_solve() -> None:
+    """CP-SAT must not take SIGINT over (its default), so a later Ctrl-C reaches imr."""
+    import signal
+
+    from imr.examples import example_file
+    from imr.graph import build_graph
+    from imr.plan import load_plan
+    from imr.scene import load_scene
+    from imr.solvers import SolverOptions, solve
+
+    scene = load_scene(example_file("polishing", "scene.json"))
+    plan = load_plan(example_file("polishing", "plan.json"), scene)
+    solve(build_graph(scene, plan), "cpsat", SolverOptions(time_limit=1))
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -139,25 +139,34 @@ def run_bench(
     on_record: Callable[[TaskRecord], None] | None = None,
     runs_dir: Path | None = None,
     generator: str | None = None,
+    done: Sequence[TaskRecord] = (),
 ) -> list[TaskRecord]:
     """Every method on every task, `jobs` at a time; records in (method, task) order. With
     `runs_dir`, each task's run files and report go to runs_dir/<method>/<task>/;
-    `generator` overrides the program generator of imr's pipeline methods."""
+    `generator` overrides the program generator of imr's pipeline methods; `done` are
+    records of an earlier, interrupted run, whose tasks are not run again."""
     for name in methods:
         needs_model = get_method(name, generator).uses_llm
         if needs_model and (llm_config is None or not llm_config.configured):
             raise ModelError(f"method {name!r} needs a model: pass --model or set IMR_LLM_MODEL")
     order = {(m, t.id): i for i, (m, t) in enumerate((m, t) for m in methods for t in tasks)}
-    records: list[TaskRecord] = []
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    finished = {(r.method, r.task): r for r in done if (r.method, r.task) in order}
+    records: list[TaskRecord] = list(finished.values())
+    pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+    try:
         futures = [
             pool.submit(run_one, m, t, dataset, llm_config, runs_dir, generator)
             for m in methods
             for t in tasks
+            if (m, t.id) not in finished  # continued: what a run before finished stays
         ]
         for future in as_completed(futures):
             record = future.result()
             records.append(record)
             if on_record:
                 on_record(record)
+    except KeyboardInterrupt:
+        pool.shutdown(wait=False, cancel_futures=True)  # stop at once; records so far stay
+        raise
+    pool.shutdown()
     return sorted(records, key=lambda r: order[r.method, r.task])

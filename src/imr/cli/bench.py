@@ -23,10 +23,10 @@ from imr.bench.report import (
     usage_table,
 )
 from imr.bench.runner import TaskRecord, run_bench
-from imr.cli.core import app, err, friendly, out
+from imr.cli.core import EXIT_INTERRUPTED, app, err, friendly, out
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.errors import UserError
-from imr.files import folder, write_text
+from imr.files import folder, read_text, write_text
 from imr.llm import OpenAIBackend
 from imr.report.bench_html import build_bench_report
 
@@ -123,12 +123,28 @@ def bench(
         MofNCompleteColumn(),
         TimeElapsedColumn(),
     )
+    done = _earlier_records(out_dir)
+    total = len(tasks) * len(methods)
+    if done:
+        err.print(f"continuing {out_dir}: {len(done)} records there are kept (remove the "
+                  "folder to start over)", markup=False)  # fmt: skip
+    log = _RecordLog(out_dir, done)
     with Progress(*columns, console=err, transient=not err.is_terminal) as bar:
-        progress = bar.add_task("benchmark", total=len(tasks) * len(methods))
-        records = run_bench(dataset, methods, tasks, config if config.configured else None, jobs,
-                            lambda r: bar.update(progress, advance=1, description=f"{r.method} {r.task}"),
-                            runs_dir=out_dir / "runs" if out_dir is not None else None,
-                            generator=generator)  # fmt: skip
+        progress = bar.add_task("benchmark", total=total, completed=len(done))
+
+        def on_record(r: TaskRecord) -> None:
+            log.add(r)
+            bar.update(progress, advance=1, description=f"{r.method} {r.task}")
+
+        try:
+            records = run_bench(dataset, methods, tasks, config if config.configured else None,
+                                jobs, on_record,
+                                runs_dir=out_dir / "runs" if out_dir is not None else None,
+                                generator=generator, done=done)  # fmt: skip
+        except KeyboardInterrupt:
+            where = f", records in {out_dir} (the same --out goes on)" if out_dir else ""
+            err.print(f"interrupted: {log.count} of {total} tasks done{where}", markup=False)
+            raise typer.Exit(EXIT_INTERRUPTED) from None
     out.print(_summary_table(records))
     failed = [r for r in records if r.sr < 1]
     for r in failed[:20]:
@@ -153,6 +169,36 @@ def bench(
         build_bench_report(out_dir, paper, "II" if ablations else "I")
         files = "records.jsonl, summary.json, table.md, sr.png, report.html"
         out.print(f"wrote {files} and each task's run files (runs/) to {out_dir}")
+
+
+def _earlier_records(out_dir: Path | None) -> list[TaskRecord]:
+    """The records an earlier, interrupted run wrote to the same folder, to go on from."""
+    path = out_dir / "records.jsonl" if out_dir is not None else None
+    if path is None or not path.is_file():
+        return []
+    found = []
+    for n, line in enumerate(read_text(path, "records file").splitlines(), 1):
+        if line.strip():
+            try:
+                found.append(TaskRecord.model_validate_json(line))
+            except ValueError:
+                raise UserError(f"{path}: line {n} is not a task record; remove the folder "
+                                "to start over") from None  # fmt: skip
+    return found
+
+
+class _RecordLog:
+    """records.jsonl, appended to as each task finishes, so an interrupt loses none."""
+
+    def __init__(self, out_dir: Path | None, done: list[TaskRecord]) -> None:
+        self.count = len(done)
+        self.path = folder(out_dir) / "records.jsonl" if out_dir is not None else None
+
+    def add(self, record: TaskRecord) -> None:
+        self.count += 1
+        if self.path is not None:
+            with self.path.open("a", encoding="utf-8") as f:
+                f.write(record.model_dump_json() + "\n")
 
 
 @bench_app.command("list")

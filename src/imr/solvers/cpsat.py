@@ -182,6 +182,7 @@ class CpSatSolver:
         solver.parameters.num_workers = max(options.workers, 1)
         solver.parameters.random_seed = options.seed
         solver.parameters.use_lns_only = large
+        solver.parameters.catch_sigint_signal = False  # Ctrl-C stays with imr (its message)
         code = solver.solve(model.model)
         status = _STATUS.get(code, SolveStatus.UNKNOWN)
         if status is SolveStatus.INFEASIBLE:

@@ -124,6 +124,7 @@ def allocate_and_schedule(
     solver.parameters.max_time_in_seconds = TIME_LIMIT
     solver.parameters.num_workers = 1  # deterministic, so that a cached run replays exactly
     solver.parameters.random_seed = 0
+    solver.parameters.catch_sigint_signal = False  # Ctrl-C stays with imr
     code = solver.solve(m)
     if code not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         status = solver.status_name(code)
