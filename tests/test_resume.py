@@ -167,3 +167,58 @@ def test_bad_fault_options_and_a_run_without_a_fault_say_what_to_fix(tmp_path: P
     assert runner.invoke(app, ["run", "--example", "polishing", "--out", str(clean)]).exit_code == 0
     again = runner.invoke(app, ["resume", str(clean)])
     assert again.exit_code == 1 and "did not stop on a fault" in again.output
+
+
+_JSON = st.recursive(
+    st.none() | st.booleans() | st.integers(-3, 3) | st.sampled_from(["", "W9", "Nowhere"]),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=4), inner,
+                                                                 max_size=3),
+    max_leaves=6,
+)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def stopped_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("stopped")
+    result = CliRunner().invoke(
+        app, ["run", "--example", "polishing", "--fail", "O4:move_by_path#3:robot_stopped",
+              "--out", str(folder)],
+    )  # fmt: skip
+    assert result.exit_code == 5, result.output
+    return folder
+
+
+def _paths(data: Any, at: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    if isinstance(data, dict):
+        return [at, *(p for k, v in data.items() for p in _paths(v, (*at, k)))]
+    if isinstance(data, list):
+        return [at, *(p for i, v in enumerate(data) for p in _paths(v, (*at, i)))]
+    return [at]
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(st.data())
+def test_a_corrupted_run_folder_is_refused_in_words_or_resumed(
+    stopped_run: Path, tmp_path_factory: pytest.TempPathFactory, data: st.DataObject
+) -> None:
+    import json
+    import shutil
+
+    record = json.loads((stopped_run / "fault.json").read_text())
+    where = data.draw(st.sampled_from(_paths(record)[1:]))
+    parent = record
+    for key in where[:-1]:
+        parent = parent[key]
+    if data.draw(st.booleans()) and isinstance(parent, dict):
+        del parent[where[-1]]
+    else:
+        parent[where[-1]] = data.draw(_JSON)
+    folder = tmp_path_factory.mktemp("corrupt")
+    shutil.copytree(stopped_run, folder, dirs_exist_ok=True)
+    (folder / "fault.json").write_text(json.dumps(record))
+    result = CliRunner().invoke(app, ["resume", str(folder)])
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), (
+        where, result.output, result.exception,
+    )  # fmt: skip
+    assert result.exit_code in (0, 1, 3, 5), (where, result.output)

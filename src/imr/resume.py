@@ -19,15 +19,16 @@ recorded state itself and does the put-downs before the first operation.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from imr.errors import UserError
 from imr.execution.result import ExecutionResult, FaultRecord
+from imr.fault_record import RunFolderError, check_fault_file
 from imr.goals import GoalSpec
 from imr.goals.models import WorkpieceGoal
+from imr.jsonio import read_json
 from imr.scene.models import Scene
 from imr.simulator.faults import DROPPED
 from imr.vocabulary import RESULT_STATE, OperationType, ProcessState
@@ -93,12 +94,8 @@ def load_stopped_run(run_dir: Path) -> tuple[Scene, GoalSpec, dict[str, Any]]:
         )
     scene = load_scene(run_dir / "scene.json")
     goals = load_goals(goals_path)
-    try:
-        record = json.loads(record_path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise UserError(f"{record_path}: cannot read the fault record ({exc})") from None
-    if not isinstance(record, dict) or "state" not in record:
-        raise UserError(f"{record_path}: not a fault record (no 'state')")
+    data = read_json(record_path, RunFolderError)
+    record = check_fault_file(data, scene, str(record_path))
     return scene, goals, record
 
 

@@ -20,6 +20,7 @@ from imr.cli.fault_options import (
     print_stop,
 )
 from imr.cli.scheduling import SolverName, SolverOpt
+from imr.errors import UserError
 from imr.files import folder, write_text
 from imr.pipeline import RunOptions
 from imr.report.tables import schedule_view
@@ -40,6 +41,11 @@ def resume_command(
     on_fault: OnFaultOpt = "continue",
 ) -> None:
     """Finish a run that stopped on a fault: plan and run what remains of its goals."""
+    if out_dir is not None and out_dir.resolve() == run_dir.resolve():
+        raise UserError(
+            f"--out {out_dir} is the stopped run itself: give another folder, so that the "
+            "record it resumes from stays as it is"
+        )
     options = RunOptions(
         solver=solver.value,
         faults=fault_plan(fail, fail_rate, fail_seed),
