@@ -33,6 +33,7 @@ from imr.cli.fault_options import (
 from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, OfflineOpt, llm_config
 from imr.cli.scheduling import RunExampleOpt, SolverName, SolverOpt, finite_seconds
 from imr.errors import InputError, InternalError, UserError
+from imr.files import folder
 from imr.goals import describe, load_goals
 from imr.llm import OpenAIBackend
 from imr.pipeline import NoScheduleError, RunOptions, RunResult, run
@@ -218,7 +219,14 @@ def run_command(
             else:
                 bar.update(tasks[stage], completed=1)
 
-        result = run(loaded, instruction or "", options, progress)
+        try:
+            result = run(loaded, instruction or "", options, progress)
+        except KeyboardInterrupt:
+            if out_dir is not None:
+                from imr.report.run_files import mark_incomplete
+
+                mark_incomplete(folder(out_dir), "planning, scheduling or running")
+            raise
     _understood(result)
     if result.planned is not None:
         out.print(_plan_table(result))

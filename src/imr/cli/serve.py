@@ -53,5 +53,9 @@ def serve_command(
     where = f"with model {config.model}" if llm else "offline (no model: the offline planner)"
     out.print(f"imr serve: http://{host}:{port}/ {where}; Ctrl-C stops it", markup=False)
     hosts = None if allow_remote else ["127.0.0.1", "localhost", "::1", "[::1]", host]
-    app = create_app(JobManager(jobs), llm, allowed_hosts=hosts)
-    uvicorn.run(app, host=host, port=port, log_level="warning")
+    manager = JobManager(jobs)
+    app = create_app(manager, llm, allowed_hosts=hosts)
+    try:
+        uvicorn.run(app, host=host, port=port, log_level="warning")
+    finally:  # however it stops (Ctrl-C, a port in use, an error): its job files go
+        manager.close()

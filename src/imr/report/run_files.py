@@ -51,9 +51,23 @@ def write_readings(result: RunResult, out: Path) -> list[Path]:
     ]
 
 
+INCOMPLETE = "INCOMPLETE.txt"
+
+
+def mark_incomplete(out: Path, when: str) -> None:
+    """A file that says the folder is not a whole run, until the run's last file is written
+    (an interrupt, a full disk): whoever opens the folder is told, not misled."""
+    write_text(
+        out / INCOMPLETE,
+        f"This run did not finish: it was interrupted while {when}. Its files are partial; "
+        "run it again.\n",
+    )
+
+
 def write_run(result: RunResult, out: Path) -> list[Path]:
     """Write what the run produced (as far as it got) and return the paths."""
     out = folder(out)
+    mark_incomplete(out, "the run's files were being written")
     written = [_dump(out / "summary.json", result.summary())]
     write_text(out / "instruction.txt", result.instruction + "\n")
     written.append(_dump(out / "scene.json", result.scene.model_dump(mode="json")))
@@ -90,6 +104,7 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
         if result.execution.stop is not None:  # what `imr resume` starts from
             written.append(_dump(out / "fault.json", execution["stop"]))
     written.append(build_report(out))
+    (out / INCOMPLETE).unlink(missing_ok=True)  # the last file is written: the run is whole
     return written + [p for p in map(out.joinpath, FIGURES) if p.exists()]
 
 

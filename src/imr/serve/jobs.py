@@ -109,8 +109,10 @@ class JobManager:
         """Cancel what has not started, wait for what runs, then remove every run's files."""
         with self.lock:
             self.closed = True
-        self.pool.shutdown(wait=True, cancel_futures=True)
-        shutil.rmtree(self.root, ignore_errors=True)
+        try:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+        finally:  # a second Ctrl-C while waiting still removes the files
+            shutil.rmtree(self.root, ignore_errors=True)
 
     def _run(self, job: Job, scene: Scene, goals: GoalSpec, options: RunOptions) -> None:
         job.update(state="running")
