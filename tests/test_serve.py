@@ -358,3 +358,22 @@ def test_the_page_speaks_seconds_for_a_timed_cell_and_describes_an_uploaded_scen
         "() => document.querySelector('#example-description').textContent.includes('Brackets')"
     )
     assert errors == []
+
+
+def test_the_web_app_bounds_work_not_only_bytes(client: TestClient) -> None:
+    """A scene under the byte and entity caps can still be too much to draw or run."""
+    machines = [{"id": f"M{i}", "kind": "pallet"} for i in range(120)]
+    machines[0]["workpieces"] = [f"P{i}" for i in range(400)]
+    robots = [
+        {"id": f"R{i}", "devices": ["vacuum_gripper", "handheld_camera"],
+         "workspace": [m["id"] for m in machines]}
+        for i in range(60)
+    ]  # fmt: skip
+    wide = {"robots": robots, "machines": machines,
+            "workpieces": [{"id": f"P{i}", "type": "x"} for i in range(400)]}  # fmt: skip
+    drawn = client.post("/api/scene", json={"scene": wide})
+    assert drawn.status_code == 413 and "robot-machine reaches" in drawn.json()["error"]
+    small = {**wide, "robots": [{**robots[0], "workspace": ["M0", "M1"]}]}
+    rows = [{"workpiece": f"P{i}", "destination": "M1"} for i in range(400)]
+    job = client.post("/api/jobs", json={"scene": small, "goals": rows})
+    assert job.status_code == 413 and "the web app runs up to" in job.json()["error"]

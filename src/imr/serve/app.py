@@ -36,6 +36,7 @@ from imr import examples
 from imr.errors import ImrError, InputError
 from imr.goals import describe, parse_goals
 from imr.goals.check import goal_problems
+from imr.goals.compile import compile_goals
 from imr.goals.models import GoalSpec
 from imr.llm import LLM
 from imr.pipeline import RunOptions
@@ -48,6 +49,8 @@ from imr.solvers import SOLVERS
 MAX_BODY = 2_000_000  # bytes: a scene of a few hundred machines fits many times over
 MAX_ENTITIES = 500  # robots, machines or workpieces in one scene: drawing grows with the square
 MAX_INSTRUCTION = 4_000  # characters: reading grows faster than the length
+MAX_LINKS = 5_000  # robot-machine reaches: the drawing has a line and a hull edge for each
+MAX_OPERATIONS = 300  # a job's plan: its report grows with the square of its operations
 STATIC = {"app.js": "text/javascript", "style.css": "text/css"}
 SECURITY_HEADERS = {
     "Content-Security-Policy": "default-src 'self'; img-src 'self' data:; "
@@ -122,7 +125,23 @@ def scene_of(data: dict[str, Any]) -> Scene:
         items = raw.get(section) if isinstance(raw, dict) else None
         if isinstance(items, list) and len(items) > MAX_ENTITIES:
             raise BadRequest(f"the scene has more than {MAX_ENTITIES} {section}", 413)
-    return parse_scene(raw, "scene")
+    scene = parse_scene(raw, "scene")
+    links = sum(len(r.workspace) for r in scene.robots)
+    if links > MAX_LINKS:
+        raise BadRequest(
+            f"the scene has {links} robot-machine reaches; the web app takes up to {MAX_LINKS} "
+            "(imr run takes any size)",
+            413,
+        )
+    return scene
+
+
+def operations_of(scene: Scene, goals: GoalSpec) -> int:
+    """How many operations the goals compile to (a job's size, known before it runs)."""
+    try:
+        return len(compile_goals(scene, goals, "goal rows").plan.operations)
+    except InputError as exc:
+        raise BadRequest("; ".join(exc.lines())) from None
 
 
 def static_text(name: str) -> str:
@@ -242,6 +261,13 @@ def create_app(
         wrong = goal_problems(scene, goals)
         if wrong:  # said now, before a worker is taken
             raise BadRequest("; ".join(str(p) for p in wrong))
+        size = await asyncio.to_thread(operations_of, scene, goals)
+        if size > MAX_OPERATIONS:
+            raise BadRequest(
+                f"the plan has {size} operations; the web app runs up to {MAX_OPERATIONS} "
+                "(imr run takes any size)",
+                413,
+            )
         solver = str(data.get("solver") or "fifo")
         if solver not in SOLVERS:
             raise BadRequest(f"no solver {solver!r} (solvers: {', '.join(SOLVERS)})")
