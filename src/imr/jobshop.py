@@ -17,6 +17,7 @@ from pathlib import Path
 from imr.errors import InstanceFormatError, Problem
 from imr.graph.build import conjunctive_arcs, machine_edges
 from imr.graph.model import DisjunctiveGraph, Node, Resources
+from imr.timing import MAX_DURATION
 
 _INTEGER = re.compile(r"-?[0-9]+")
 _NUMBER = re.compile(r"-?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?")
@@ -82,10 +83,11 @@ def parse_jssp(text: str, name: str = "jssp", source: str = "instance") -> Disju
                 problems.append(
                     Problem(f"line {line_no}", f"machine {machine} is not in 0..{n_machines - 1}")
                 )
-            if duration < 1:
+            if not 1 <= duration <= MAX_DURATION:
                 problems.append(
-                    Problem(f"line {line_no}", f"processing time {duration} must be >= 1")
-                )
+                    Problem(f"line {line_no}",
+                            f"processing time {duration} must be 1 to {MAX_DURATION}")
+                )  # fmt: skip
             op_id = f"J{j}.{k // 2}"
             nodes.append(Node(op_id, len(nodes), "process", f"J{j}", duration, f"M{machine}"))
             chain.append(op_id)

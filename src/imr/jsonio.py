@@ -108,6 +108,8 @@ def read_json(path: Path, error: type[InputError]) -> Any:
         raise error(source, [Problem("", f"not valid JSON at {where}: {exc.msg}")]) from None
     except RecursionError:
         raise error(source, [Problem("", "JSON is nested too deeply")]) from None
+    except ValueError as exc:  # an integer with thousands of digits
+        raise error(source, [Problem("", f"not usable JSON: {exc}")]) from None
 
 
 def parse_model(model: type[M], data: Any, source: str, error: type[InputError]) -> M:

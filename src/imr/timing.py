@@ -19,13 +19,25 @@ from __future__ import annotations
 
 import math
 
+from imr.errors import Problem, SceneError
 from imr.plan.models import Operation
 from imr.scene.models import Scene
 from imr.vocabulary import OperationType
 
+#: The longest an operation may last (seconds or steps): sums of a thousand of them still
+#: fit the solvers' 64-bit integers with room to spare.
+MAX_DURATION = 10**9
+
 
 def seconds(value: float) -> int:
     """Whole seconds, rounded up, at least 1 (solvers work in integers)."""
+    if not value <= MAX_DURATION:  # also NaN
+        raise SceneError(
+            "scene",
+            [Problem("", f"an operation would last {value:.3g} s, more than {MAX_DURATION} s: "
+                         "check the machines' positions, the robots' speeds and the process "
+                         "times")],
+        )  # fmt: skip
     return max(1, math.ceil(value - 1e-9))
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from imr import examples
@@ -34,7 +35,7 @@ def _trace_table(result: ExecutionResult) -> Table:
     for entry in result.trace:
         rows[entry.robot or "", entry.step, entry.operation or ""].append(entry.skill)
     for (robot, step, op), skills in sorted(rows.items()):
-        table.add_row(robot, str(step), op, ", ".join(skills))
+        table.add_row(escape(robot), str(step), escape(op), ", ".join(skills))
     return table
 
 

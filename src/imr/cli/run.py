@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 from rich.progress import Progress, SpinnerColumn, TaskID, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -57,14 +58,9 @@ def _plan_table(result: RunResult) -> Table:
     plan = result.final_plan
     robots = {a.operation: a.robot for a in plan.allocations} if plan else {}
     for op in plan.operations if plan else []:
-        table.add_row(
-            op.id,
-            op.type.value,
-            op.workpiece,
-            op.machine_1,
-            op.machine_2 or "",
-            robots.get(op.id, ""),
-        )
+        cells = (op.id, op.type.value, op.workpiece, op.machine_1, op.machine_2 or "",
+                 robots.get(op.id, ""))  # fmt: skip
+        table.add_row(*map(escape, cells))  # ids are the user's text, never rich markup
     return table
 
 

@@ -7,7 +7,7 @@ same schema works as a structured-output target for language models.
 from __future__ import annotations
 
 from functools import cached_property
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -28,10 +28,11 @@ class Operation(Strict):
     duration: int = Field(
         default=1,
         ge=1,
+        le=10**9,
         description="Duration in the plan's time unit (steps, or seconds for a timed cell); "
         "left out, a timed scene gives it.",
     )
-    durations: dict[Id, int] = Field(
+    durations: dict[Id, Annotated[int, Field(ge=1, le=10**9)]] = Field(
         default_factory=dict,
         description="Transports: each capable robot's own duration where they differ "
         "(a faster robot finishes sooner); `duration` is then the shortest.",

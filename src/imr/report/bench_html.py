@@ -11,6 +11,7 @@ from pydantic import ValidationError
 
 from imr.bench.report import METRICS, PAPER_TABLE_I, TIER_TITLES, TIERS, sr_chart, summarize
 from imr.bench.runner import TaskRecord
+from imr.files import read_text
 from imr.report.htmlkit import data_uri, esc, missing, page, section, table
 
 SECTIONS = (("summary", "Summary"), ("chart", "SR chart"), ("failures", "Failures"),
@@ -22,7 +23,7 @@ def read_records(out_dir: Path) -> tuple[list[TaskRecord], list[str]]:
     records: list[TaskRecord] = []
     problems: list[str] = []
     path = out_dir / "records.jsonl"
-    lines = path.read_text(encoding="utf-8").splitlines() if path.is_file() else []
+    lines = read_text(path, "records file").splitlines() if path.is_file() else []
     for n, line in enumerate(lines, 1):
         if line.strip():
             try:

@@ -15,7 +15,7 @@ from imr.report.htmlkit import esc, facts, section, table
 def _read(path: Path) -> dict[str, Any] | None:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
+    except (OSError, ValueError, RecursionError):  # unreadable, not text, not JSON
         return None
     return data if isinstance(data, dict) else None
 

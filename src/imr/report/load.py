@@ -170,8 +170,8 @@ def read_run(root: Path) -> RunFiles:
             return None
         try:
             value = json.loads(raw)
-        except json.JSONDecodeError as exc:
-            files.problems.append(f"{name}: not valid JSON ({exc})")
+        except (ValueError, RecursionError) as exc:  # bad JSON, huge numbers, deep nesting
+            files.problems.append(f"{name}: not usable JSON ({exc})")
             return None
         if not isinstance(value, kind):
             files.problems.append(f"{name}: expected a JSON {kind.__name__}")

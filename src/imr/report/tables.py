@@ -5,6 +5,7 @@ ever cut short with "…": columns fold, so a thousand-operation schedule stays 
 
 from __future__ import annotations
 
+from rich.markup import escape
 from rich.table import Table
 
 from imr.graph.schedule_graph import ScheduleGraph
@@ -29,7 +30,7 @@ def timeline_table(f: ScheduleGraph, max_steps: int | None = 40) -> Table:
     if makespan > steps:
         table.add_column("...")
     for robot, cells in rows.items():
-        table.add_row(robot, *(_markup(cell, label) for cell, label in cells[:steps]))
+        table.add_row(escape(robot), *(_markup(cell, label) for cell, label in cells[:steps]))
     return table
 
 
@@ -46,6 +47,7 @@ def _step_cells(f: ScheduleGraph) -> dict[str, list[tuple[Cell, str]]]:
 def _markup(cell: Cell, label: str) -> str:
     if not label:
         return ""
+    label = escape(label)  # ids are the user's text, never rich markup
     if cell.kind == FINISH:
         return f"[green]{label}[/]"
     return f"[dim]{label}[/]" if cell.kind == WAIT else f"[cyan]{label}[/]"
@@ -95,8 +97,8 @@ def robot_operations_table(f: ScheduleGraph) -> Table:
         busy = sum(s.end - s.start for s in slots)
         share = f"{100 * busy // makespan}%" if makespan else "-"
         when = _seconds if seconds else _steps
-        items = ", ".join(f"[cyan]{s.op}[/]@{when(s)}" for s in slots)
-        table.add_row(robot, items, f"{busy}/{makespan} {share}")
+        items = ", ".join(f"[cyan]{escape(s.op)}[/]@{when(s)}" for s in slots)
+        table.add_row(escape(robot), items, f"{busy}/{makespan} {share}")
     return table
 
 
@@ -134,16 +136,8 @@ def operations_table(f: ScheduleGraph) -> Table:
         table.add_column(col, no_wrap=True, justify="right")
     for slot in f.schedule.slots:
         n = f.graph.by_id[slot.op]
-        table.add_row(
-            n.id,
-            n.type,
-            n.workpiece,
-            n.machine_1,
-            n.machine_2 or "",
-            slot.robot or "",
-            str(slot.start),
-            str(slot.end),
-        )
+        cells = (n.id, n.type, n.workpiece, n.machine_1, n.machine_2 or "", slot.robot or "")
+        table.add_row(*map(escape, cells), str(slot.start), str(slot.end))
     return table
 
 
