@@ -345,7 +345,7 @@ def test_jssp_plain_output(invoke: Any, tmp_path: Path) -> None:
         ("3 3\n0 2 1 1 2 1\n0 2 1 x 2 1\n0 2 1 1 2 1\n", ["line 3: 'x' is not an integer"]),
         (
             "3 3\n0 2 1 1 2 1\n0 2 1 0 2 1\n0 2 1 1 2 1\n",
-            ["line 3: processing time 0 must be >= 1"],
+            ["line 3: processing time 0 must be 1 to 1000000000"],
         ),
         ("3 3\n0 2 1 1 2 1\n0 2 1\n0 2 1 1 2 1\n", ["line 3: expected pairs of 'machine time'"]),
         ("3\n0 2 1 1 2 1\n", ["line 1: expected 'n_jobs n_machines' (two positive integers)"]),

@@ -160,7 +160,7 @@ def test_cpsat_fjsp_chain_optimum() -> None:
         ("1 2 1\n1 1 3 3\n", "line 2: operation 1: machine 3 is not in 1..2"),
         ("1 2 1\n1 1 0 3\n", "line 2: operation 1: machine 0 is not in 1..2"),
         ("1 2 1\n1 2 1 3 1 4\n", "line 2: operation 1 lists machine 1 twice"),
-        ("1 2 1\n1 1 1 0\n", "line 2: operation 1: processing time 0 must be 1 to 1000000000"),
+        ("1 2 1\n1 1 1 0\n", "line 2: operation 1: processing time 0 must be >= 1"),
         ("1 2 1\n1 0\n", "line 2: operation 1 has 0 machines; it needs at least 1"),
         ("1 2 1\n0\n", "line 2: number of operations 0 must be >= 1"),
         ("1 2 1\n1 1 1 3 7\n", "line 2: 1 numbers left after the last operation"),
@@ -179,7 +179,7 @@ def test_fjsp_problems_of_several_jobs_are_all_reported() -> None:
         parse_fjsp("2 2 1\n1 1 5 3\n1 1 1 0\n", source="bad.fjs")
     assert [str(p) for p in info.value.problems] == [
         "line 2: operation 1: machine 5 is not in 1..2",
-        "line 3: operation 1: processing time 0 must be 1 to 1000000000",
+        "line 3: operation 1: processing time 0 must be >= 1",
     ]
     assert str(info.value).startswith("bad.fjs: invalid job-shop instance (2 problems)")
 
