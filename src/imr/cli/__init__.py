@@ -165,11 +165,15 @@ def main() -> None:
     if args in ([], ["--help"]):
         sys.stdout.write(index_text())
         raise SystemExit(0 if args else 2)  # as click does: no command is a usage error
-    entry = COMMANDS.get(args[0])
-    load_commands(entry.modules if entry is not None else COMMAND_MODULES)
-    from imr.cli.core import app
+    try:
+        entry = COMMANDS.get(args[0])
+        load_commands(entry.modules if entry is not None else COMMAND_MODULES)
+        from imr.cli.core import app
 
-    app()
+        app()
+    except KeyboardInterrupt:  # while loading (a command's own Ctrl-C is handled in it)
+        sys.stderr.write("interrupted\n")
+        raise SystemExit(130) from None
 
 
 __all__ = [
