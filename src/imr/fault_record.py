@@ -77,6 +77,12 @@ def _id_problems(record: FaultFile, scene: Scene) -> list[Problem]:
         held_by = place[len(ROBOT) :] if place.startswith(ROBOT) else None
         if held_by is not None and held_by not in robots:
             out.append(Problem(f"{where}.location", f"the scene has no robot {held_by!r}"))
+        elif held_by is not None:
+            holder = record.state.robots.get(held_by)
+            if holder is None or holder.holding != wid:
+                out.append(Problem(f"{where}.location",
+                                   f"says {held_by!r} holds {wid}, but that robot's record "
+                                   "holds something else"))  # fmt: skip
         elif held_by is None and place != DROPPED and place not in machines:
             out.append(Problem(f"{where}.location", f"the scene has no machine {place!r}"))
     out += [
@@ -90,6 +96,11 @@ def _id_problems(record: FaultFile, scene: Scene) -> list[Problem]:
             out.append(Problem(where, f"the scene has no robot {rid!r}"))
         if robot.holding is not None and robot.holding not in parts:
             out.append(Problem(f"{where}.holding", f"the scene has no workpiece {robot.holding!r}"))
+        elif robot.holding is not None:
+            held = record.state.workpieces.get(robot.holding)
+            if held is not None and held.location != f"{ROBOT}{rid}":
+                says = f"holds {robot.holding}, whose record puts it elsewhere"
+                out.append(Problem(f"{where}.holding", says))
         if robot.machine is not None and robot.machine not in machines:
             out.append(Problem(f"{where}.machine", f"the scene has no machine {robot.machine!r}"))
     out += [

@@ -60,31 +60,47 @@ def folder(path: str | os.PathLike[str], what: str = "output folder") -> Path:
         out.mkdir(parents=True, exist_ok=True)
     except FileExistsError:
         raise FileProblem(f"{out}: it exists and is not a folder; give a folder") from None
+    except RuntimeError:  # a loop of symbolic links
+        raise FileProblem(f"{out}: a loop of symbolic links; give a folder") from None
     except OSError as exc:
         raise FileProblem(describe(exc, out, f"make the {what}")) from None
     return out
 
 
-def write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write `text` to `path` whole or not at all (a temporary name, then a rename)."""
-    target = Path(path)
+def _place(path: str | os.PathLike[str]) -> tuple[Path, bool]:
+    """Where to write, and whether by a rename: a regular file (or a new one) is replaced
+    whole; a device, a pipe or a terminal (/dev/null, /dev/full, a FIFO) is written to as
+    it is, never replaced; a symbolic link is followed to the file it names."""
     if str(path).strip() == "":
         raise FileProblem("the output file is an empty name: give a file")
-    if target.is_dir():
-        raise FileProblem(f"{target}: it is a folder; give a file")
-    temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+    target = Path(path)
     try:
-        temporary.write_text(text, encoding="utf-8")
-        os.replace(temporary, target)
+        if target.is_symlink():
+            target = target.resolve(strict=False)
+        if target.is_dir():
+            raise FileProblem(f"{target}: it is a folder; give a file")
+        special = target.exists() and not target.is_file()
+    except RuntimeError:  # a loop of symbolic links
+        raise FileProblem(f"{path}: a loop of symbolic links; give a file") from None
     except OSError as exc:
-        _discard(temporary)
-        raise FileProblem(describe(exc, target, "write")) from None
-    return target
+        raise FileProblem(describe(exc, path, "write")) from None
+    return target, not special
+
+
+def write_text(path: str | os.PathLike[str], text: str) -> Path:
+    """Write `text` to `path` whole or not at all (a temporary name, then a rename)."""
+    return write_bytes(path, text.encode("utf-8"))
 
 
 def write_with(path: str | os.PathLike[str], write: Callable[[Path], object]) -> Path:
     """`write(temporary_path)` (a figure's savefig, say), then the rename into place."""
-    target = Path(path)
+    target, whole = _place(path)
+    if not whole:
+        try:
+            write(target)
+        except OSError as exc:
+            raise FileProblem(describe(exc, target, "write")) from None
+        return Path(path)
     temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp{target.suffix}")
     try:
         write(temporary)
@@ -96,7 +112,14 @@ def write_with(path: str | os.PathLike[str], write: Callable[[Path], object]) ->
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    target = Path(path)
+    target, whole = _place(path)
+    if not whole:
+        try:
+            with target.open("wb") as f:
+                f.write(data)
+        except OSError as exc:
+            raise FileProblem(describe(exc, target, "write")) from None
+        return Path(path)
     temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
     try:
         temporary.write_bytes(data)
@@ -104,7 +127,7 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     except OSError as exc:
         _discard(temporary)
         raise FileProblem(describe(exc, target, "write")) from None
-    return target
+    return Path(path)
 
 
 def _discard(path: Path) -> None:

@@ -174,6 +174,11 @@ def main() -> None:
     except KeyboardInterrupt:  # while loading (a command's own Ctrl-C is handled in it)
         sys.stderr.write("interrupted\n")
         raise SystemExit(130) from None
+    except OSError as exc:  # printing help or a listing to a full disk or a closed pipe
+        from imr.files import describe
+
+        sys.stderr.write(f"error: cannot write the output: {describe(exc, '')}\n")
+        raise SystemExit(1) from None
 
 
 __all__ = [
