@@ -27,6 +27,13 @@ from imr.report.tables import schedule_view
 from imr.resume import ResumeResult, resume
 
 
+def _same_place(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve()
+    except RuntimeError:  # a loop of symbolic links
+        raise UserError(f"{a}: a loop of symbolic links; give a folder") from None
+
+
 @app.command("resume")
 @friendly
 def resume_command(
@@ -41,7 +48,7 @@ def resume_command(
     on_fault: OnFaultOpt = "continue",
 ) -> None:
     """Finish a run that stopped on a fault: plan and run what remains of its goals."""
-    if out_dir is not None and out_dir.resolve() == run_dir.resolve():
+    if out_dir is not None and _same_place(out_dir, run_dir):
         raise UserError(
             f"--out {out_dir} is the stopped run itself: give another folder, so that the "
             "record it resumes from stays as it is"
