@@ -7,12 +7,12 @@ from pathlib import Path
 import pytest
 
 from imr import examples
-from imr.pipeline import RunOptions, run
+from imr.pipeline import RunOptions, RunResult, run
 from imr.report import run_files
 from imr.scene import load_scene
 
 
-def _result():  # type: ignore[no-untyped-def]
+def _result() -> RunResult:
     scene = load_scene(examples.example_file("polishing", "scene.json"))
     ask = examples.example_file("polishing", "instruction.txt").read_text()
     return run(scene, ask, RunOptions())

@@ -362,7 +362,7 @@ def test_the_page_speaks_seconds_for_a_timed_cell_and_describes_an_uploaded_scen
 
 def test_the_web_app_bounds_work_not_only_bytes(client: TestClient) -> None:
     """A scene under the byte and entity caps can still be too much to draw or run."""
-    machines = [{"id": f"M{i}", "kind": "pallet"} for i in range(120)]
+    machines: list[dict[str, Any]] = [{"id": f"M{i}", "kind": "pallet"} for i in range(120)]
     machines[0]["workpieces"] = [f"P{i}" for i in range(400)]
     robots = [
         {"id": f"R{i}", "devices": ["vacuum_gripper", "handheld_camera"],
