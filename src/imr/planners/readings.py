@@ -113,8 +113,8 @@ def doubts(scene: Scene, plan: TaskPlan, reader: TolerantReader, text: str) -> l
 
 
 def _not_done(scene: Scene, plan: TaskPlan, evidence: Evidence) -> list[str]:
-    """A part named with a process that the plan does not give it ("L1 and L2 go
-    through deburring", "it just needs its seam welded")."""
+    """A part named with a process that the plan does not give it ("W4 and W5 are to go
+    through beveling", "it only lacks its edge welded")."""
     bases = {w.assemble_onto for w in scene.workpieces if w.assemble_onto}
     out = []
     for wp, ops in sorted(evidence.asked.items()):

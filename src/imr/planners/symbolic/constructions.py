@@ -94,7 +94,7 @@ def step_extras(p: ShopFloorParser, s: Sentence) -> bool:
 
 
 def subject_pronoun(p: ShopFloorParser, s: Sentence) -> bool:
-    """'..., then they go on the belt': a pronoun subject and its verb."""
+    """'..., then it moves to the tray': a pronoun subject and its verb."""
     subject = p._subject_pronoun()
     if subject is None:
         return False
@@ -174,7 +174,7 @@ CONSTRUCTIONS: tuple[Construction, ...] = (
     _row("step extras", step_extras, "W1: bevel only, then the belt.",
          "'only', 'no deburr' in a step list ask for nothing; taken before a verb is sought."),
     _row("subject pronoun", subject_pronoun,
-         "W1 still needs polishing, after that it goes on the conveyor belt.",
+         "W3 still needs a bevel, then it moves to the scrap bin.",
          "'they go' is a clause with a subject, not an imperative 'go' with no object."),
     _shop_row("not processed", "_not_processed", "Move W1 to the belt, but don't polish it.",
               "A negated process must be seen before its verb is read as a request."),
@@ -186,7 +186,7 @@ CONSTRUCTIONS: tuple[Construction, ...] = (
               "'have W1 polished': no imperative 'have'; read before the verb clause."),
     _shop_row("nothing else", "_nothing_else", "Polish W1 and nothing else.",
               "'nothing else' asks for nothing; read before it could be an object."),
-    _shop_row("declarative", "_declarative", "Polish W1. W2 is bent, scrap it.",
+    _shop_row("declarative", "_declarative", "Bevel W3. W2 came back chipped, scrap it.",
               "A segment that states and asks nothing; its parts are what a pronoun means next."),
     _shop_row("bare move", "_bare_move", "W1 to the belt.",
               "A part and a destination with no verb: the last try before a verb."),

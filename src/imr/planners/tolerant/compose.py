@@ -27,16 +27,16 @@ class Composer:
         pending: list[OperationType] = []
         for index, piece in enumerate(pieces):
             if piece.again and not piece.processes:
-                piece.processes = list(previous)  # "K2 likewise", "same again for K2"
+                piece.processes = list(previous)  # "W5 likewise", "the same once more for W5"
             if pending and piece.parts and not piece.processes:
-                piece.processes = pending  # "press-fit: B1 + S1 into H1"
+                piece.processes = pending  # "fit: P4 + P5 into P1"
             pending = []
             if piece.processes and not piece.parts and not last and not piece.dests:
                 pending = list(piece.processes)  # a heading that names the work only
                 continue
             bases_only = all(p in self._bases for p in piece.parts)
             if bases_only and JOINS & set(piece.processes) and (piece.parts or piece.targets):
-                scope = [*(piece.parts or last), *piece.targets]  # "..., screw onto Housing 1"
+                scope = [*(piece.parts or last), *piece.targets]  # "..., bolt it onto W1"
             else:
                 scope = piece.parts or (last if piece.processes or piece.dests else [])
             scope = [
@@ -71,7 +71,7 @@ class Composer:
         return GoalSpec(goals=goals)
 
     def _joined(self, scope: list[str], ops: list[OperationType]) -> list[str]:
-        """'press the bearing and the seal into hub 2': of the parts named, those that go
+        """'fit the nut and the washer into W1': of the parts named, those that go
         onto a base named beside them; the base itself receives nothing."""
         if not JOINS & set(ops):
             return scope
@@ -100,7 +100,7 @@ class Composer:
         if dest == self.scene.initial_location.get(wp) and not kept:
             dest = None
         if dest and any(self.scene.machines_by_id[dest].hosts(op) for op in kept):
-            dest = None  # "into FX-7 and get screwed onto HSG-114": where it happens
+            dest = None  # "to the jig and get bolted onto W1": where it happens
         if not kept and dest is None:
             return None
         return WorkpieceGoal(

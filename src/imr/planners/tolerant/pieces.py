@@ -22,9 +22,9 @@ class Piece:
     unsure: list[OperationType] = field(default_factory=list)  # from words of two meanings
     pronoun: bool = False
     again: bool = False  # "likewise", "the same for ...": the last step's processes
-    targets: list[str] = field(default_factory=list)  # bases parts go onto ("on the frame")
+    targets: list[str] = field(default_factory=list)  # bases parts go onto ("fits on the base")
     sites: dict[OperationType, str] = field(default_factory=dict)  # where a process must be
-    except_done: bool = False  # "except the one already done": those with the state
+    except_done: bool = False  # "except those beveled before": those with the state
 
 
 @dataclass

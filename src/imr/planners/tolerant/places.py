@@ -50,7 +50,7 @@ class PlaceReader:
         at = len(said) - 1 - said[::-1].index(prep) if prep in said else -1
         negated = at > 0 and said[at - 1] in ("not", "never")
         if prep in PREPS and (negated or "nothing" in said[:at]):
-            return  # "not on the conveyor", "nothing goes in the scrap bin": no destination
+            return  # "not to the belt", "nothing goes to the reject bin": no destination
         if prep in KEEP or prep in ("touch", "clear"):  # "leave pallet 1 alone"
             piece.keep = True
             piece.excluded += sorted(held, key=list(self.scene.workpieces_by_id).index)
@@ -59,16 +59,16 @@ class PlaceReader:
         if where and piece.keep and piece.pronoun and self._worked_on(piece.parts, before):
             done = {op for b in before if set(b.parts) & set(piece.parts) for op in b.processes}
             there = [m for m in machine if any(self.scene.machines_by_id[m].hosts(o) for o in done)]
-            piece.dests.append(there or machine)  # "polish W1 ... leave it on the table"
+            piece.dests.append(there or machine)  # "polish W1 ... let it stay on the table"
             return
         if where and (piece.keep or any(w in ONES for w in said[-3:])) and not piece.processes:
             piece.parts = piece.parts or sorted(held, key=list(self.scene.workpieces_by_id).index)
-            return  # "the ones on the infeed can stay", "leave them on the pallet"
+            return  # "the ones on the tray may wait", "keep them on the rack"
         if where and (piece.parts or said[-4:]) and any(w in WHATEVER for w in said[-4:]):
             order = list(self.scene.workpieces_by_id)
             on = [p for p in piece.parts if p in held]
             piece.parts = on or sorted(held, key=order.index)
-            return  # "whatever is on Buffer 3", "everything on INF-1"
+            return  # "whatever sits on the tray", "everything on Rack 2"
         if prep in SOURCE_PREPS or (where and piece.parts and set(piece.parts) & held):
             narrowed = [p for p in piece.parts if p in held or p in piece.by_id]
             if not excepting:
@@ -89,7 +89,7 @@ class PlaceReader:
     def _site(self, piece: Piece, machine: list[str]) -> bool:
         """Whether `machine` is where one of the piece's processes happens; pinned in the
         goals when the cell has more than one machine for it ("on the fine polishing
-        table", "polish (PT-3)")."""
+        table", "polish (T-2)")."""
         hosted = [
             op for op in piece.processes
             if any(self.scene.machines_by_id[m].hosts(op) for m in machine)

@@ -100,7 +100,7 @@ class TolerantReader(PlaceReader, Composer):
                         piece = self._piece(current, out)
                         verbless = not any(VERB_FORMS.get(t.word) for t in current)
                         if current[0].word == "and" and out and out[-1].keep and verbless:
-                            piece.excluded += piece.parts  # "leave A in the tray, and B on ..."
+                            piece.excluded += piece.parts  # "keep W1 on the rack, and W2 on ..."
                             piece.parts, piece.dests, piece.keep = [], [], True
                         self._add(out, piece)
                     current = []
@@ -154,14 +154,14 @@ class TolerantReader(PlaceReader, Composer):
             if ids:
                 lead_prep = next((x for x in reversed(said[:i]) if x and x not in SKIP), "")
                 if lead_prep in ONTO and all(x in self._bases for x in ids):
-                    piece.targets.extend(ids)  # "goes on the frame": where parts are joined
+                    piece.targets.extend(ids)  # "fits on the base": where parts are joined
                 elif excepting:
                     piece.excluded.extend(ids)
                 else:
                     piece.parts.extend(ids)
                 continue
             if excepting and (w == "already" or state_word(w)):
-                piece.except_done = True  # "except the one that was already done"
+                piece.except_done = True  # "except those beveled before"
             lead = said[i - 1] if i else ""
             if tok.entity is not None and is_process_word(tok.word) and lead not in NOUN_LEAD:
                 w = tok.word  # a machine called "Weld", used as the verb: "bevel, weld it"
@@ -178,7 +178,7 @@ class TolerantReader(PlaceReader, Composer):
                 continue
             compound = i + 1 < len(toks) and toks[i + 1].word in self._type_words
             if (w in self._type_words and compound) or self._modifier(toks, i):
-                continue  # "the mounting brackets", "a cracked mounting boss": not a process
+                continue  # "the welding studs", "a scratched polishing pad": not a process
             op = self._process(w, said[max(0, i - 3) : i], said[:i])
             if op is None:
                 continue
@@ -196,7 +196,7 @@ class TolerantReader(PlaceReader, Composer):
             piece.excluded += done
         if piece.keep and not (piece.processes or piece.forbidden or piece.dests):
             if piece.pronoun and self._worked_on(piece.parts, before):
-                piece.parts = []  # "..., then leave it there": where the work left it
+                piece.parts = []  # "..., then let it stay there": where the work left it
             else:
                 piece.excluded += piece.parts
                 piece.parts = []
@@ -249,7 +249,7 @@ class TolerantReader(PlaceReader, Composer):
             return []
         nxt = toks[i + 1] if i + 1 < len(toks) else None
         if nxt is not None and nxt.entity is not None and nxt.entity.kind == "workpiece":
-            return []  # "bracket L1", "housings A1 and A2": the type names the ids after it
+            return []  # "gear G2", "covers C7 and C8": the type names the ids after it
         owner = self._owner(toks, i, piece, before)
         if owner is not None:
             return owner
@@ -257,10 +257,10 @@ class TolerantReader(PlaceReader, Composer):
         if level != 2 or not ids:
             return []
         numbers = self._numbers_after(toks, i)
-        if numbers:  # "Shells 1 and 2": those of the type with these numbers
+        if numbers:  # "Hubs 3 and 4": those of the type with these numbers
             return [x for n in numbers for x in self.vocab.by_number(list(ids), n)]
         if any(t.word in ("other", "others", "rest", "remaining") for t in toks[max(0, i - 3) : i]):
-            return [x for x in ids if x not in mentioned]  # "the other two shells"
+            return [x for x in ids if x not in mentioned]  # "the other three plates"
         quantified = any(t.word in ALL | PRONOUNS for t in toks[max(0, i - 3) : i])
         if singular(w) == w and len(ids) > 1 and not quantified:
             return []  # "the housing" where there are several: which one is not said
@@ -317,7 +317,7 @@ class TolerantReader(PlaceReader, Composer):
         return out
 
     def _implied_join(self, toks: list[Token], piece: Piece) -> None:
-        """'B1 + S1 into H1': parts put into or onto their base are joined to it, by the
+        """'P4 + P5 into P1': parts put into or onto their base are joined to it, by the
         join the base's machine hosts."""
         if JOINS & set(piece.processes):
             return
@@ -334,7 +334,7 @@ class TolerantReader(PlaceReader, Composer):
 
     @staticmethod
     def _modifier(toks: list[Token], i: int) -> bool:
-        """An -ing word before a plain noun describes it ("a mounting boss")."""
+        """An -ing word before a plain noun describes it ("a scratched polishing pad")."""
         nxt = toks[i + 1] if i + 1 < len(toks) else None
         if not toks[i].word.endswith("ing") or nxt is None or nxt.entity is not None or i == 0:
             return False
@@ -346,7 +346,7 @@ class TolerantReader(PlaceReader, Composer):
 
     @staticmethod
     def _in_a_run(prev: list[str]) -> bool:
-        """'to be bevelled, welded and polished': a participle in a list after a request."""
+        """'is to be welded, ground and beveled': a participle in a list after a request."""
         return len(prev) >= 2 and prev[-1] in (",", "and") and state_word(prev[-2]) is not None
 
     def _has_done(self, wp: str, ops: list[OperationType]) -> bool:

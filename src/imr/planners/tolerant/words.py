@@ -40,7 +40,7 @@ NOUN_LEAD = SKIP | PREPS
 STEP_WORDS = frozenset(
     words("first then also before after afterwards please do make don't dont it they them")
 )
-#: Verbs that send a part to where rejects go: "L4 - scrap", "reject it".
+#: Verbs that send a part to where rejects go: "W6 - scrap", "reject it".
 SCRAP = frozenset(words("scrap scrapped reject rejected"))
 LIKEWISE = frozenset(words("likewise same ditto too"))
 ONTO = frozenset(words("onto on_to into in_to on in to for"))
