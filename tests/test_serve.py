@@ -298,17 +298,23 @@ def _check_not_blank(path: Path) -> None:
     assert biggest < 0.95 * sum(count for count, _ in colours), "one colour fills the page"
 
 
-def test_the_page_prefills_reading_1_of_an_unsure_instruction_and_switches_readings(
-    browser: Any, server: str, tmp_path: Path
-) -> None:
+def _example_page(browser: Any, server: str, name: str) -> tuple[Any, list[str]]:
+    """The page with the bundled example `name` loaded, and the list its errors go to."""
     page = browser.new_page(viewport={"width": 1280, "height": 900})
     errors: list[str] = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
     page.goto(server + "/")
-    page.wait_for_selector("#example-select option[value='polishing']", state="attached")
-    page.select_option("#example-select", "polishing")
+    page.wait_for_selector(f"#example-select option[value='{name}']", state="attached")
+    page.select_option("#example-select", name)
     page.click("#load-example")
     page.wait_for_selector("#cell svg")
+    return page, errors
+
+
+def test_the_page_prefills_reading_1_of_an_unsure_instruction_and_switches_readings(
+    browser: Any, server: str, tmp_path: Path
+) -> None:
+    page, errors = _example_page(browser, server, "polishing")
     page.fill("#instruction", "W2 wants a polish, then the conveyor belt pls")
     page.click("#understand")
     page.wait_for_selector("#readings button.reading")
@@ -327,14 +333,7 @@ def test_the_page_prefills_reading_1_of_an_unsure_instruction_and_switches_readi
 def test_the_page_speaks_seconds_for_a_timed_cell_and_describes_an_uploaded_scene(
     browser: Any, server: str, tmp_path: Path
 ) -> None:
-    page = browser.new_page(viewport={"width": 1280, "height": 900})
-    errors: list[str] = []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.goto(server + "/")
-    page.wait_for_selector("#example-select option[value='timed-cell']", state="attached")
-    page.select_option("#example-select", "timed-cell")
-    page.click("#load-example")
-    page.wait_for_selector("#cell svg")
+    page, errors = _example_page(browser, server, "timed-cell")
     page.click("#understand")
     page.wait_for_selector(".goal-row[data-workpiece='W2']")
     page.click("#run")

@@ -94,3 +94,8 @@ class GoalSpec(Strict):
 
     def of(self, workpiece: str) -> WorkpieceGoal | None:
         return next((g for g in self.goals if g.workpiece == workpiece), None)
+
+    def changed(self) -> GoalSpec:
+        """Only the goals that ask for something (a part left out stays anyway)."""
+        kept = [g for g in self.goals if g.processes or g.destination]
+        return GoalSpec(goals=kept) if kept else self

@@ -188,8 +188,6 @@ def timed_plan(plan: TaskPlan, graph: DisjunctiveGraph) -> TaskPlan:
         else op
         for op in plan.operations
     ]
-    for op in operations:  # written in: a reload takes them as given, not from the scene
-        op.model_fields_set.update({"duration", "durations"})
     return plan.model_copy(update={"operations": operations, "time_unit": graph.time_unit})
 
 

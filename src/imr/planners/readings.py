@@ -47,12 +47,6 @@ class Reading:
         }
 
 
-def changed(spec: GoalSpec) -> GoalSpec:
-    """Only the goals that ask for something (a part left out stays anyway)."""
-    kept = [g for g in spec.goals if g.processes or g.destination]
-    return GoalSpec(goals=kept) if kept else spec
-
-
 Outcome = frozenset[tuple[str, tuple[OperationType, ...], str]]
 
 
@@ -80,7 +74,7 @@ def agrees(scene: Scene, plan: TaskPlan, tolerant: list[GoalSpec]) -> bool:
     done = outcome(scene, plan)
     for spec in tolerant:
         try:
-            if outcome(scene, compile_goals(scene, changed(spec)).plan) == done:
+            if outcome(scene, compile_goals(scene, spec.changed()).plan) == done:
                 return True
         except ImrError:
             continue
@@ -150,12 +144,12 @@ def propose(
         candidates.append((_merge(tolerant[0], parts), "sentences and tolerant"))
     candidates += [(spec, "tolerant") for spec in tolerant]
     if parts:
-        merged = GoalSpec(goals=[g for spec in parts for g in changed(spec).goals])
+        merged = GoalSpec(goals=[g for spec in parts for g in spec.changed().goals])
         candidates.append((merged, "sentences"))
     seen: list[Outcome] = []
     readings: list[tuple[int, int, Reading]] = []
     for order, (spec, source) in enumerate(candidates):
-        spec = changed(spec)
+        spec = spec.changed()
         try:
             plan = compile_goals(scene, spec).plan
         except ImrError:
@@ -174,7 +168,7 @@ def propose(
 def _merge(tolerant: GoalSpec, strict: list[GoalSpec]) -> GoalSpec:
     """The tolerant reading with each workpiece that a strictly read sentence names
     taking that sentence's goal instead."""
-    exact = {g.workpiece: g for spec in strict for g in changed(spec).goals}
+    exact = {g.workpiece: g for spec in strict for g in spec.changed().goals}
     goals = [exact.pop(g.workpiece, g) for g in tolerant.goals]
     return GoalSpec(goals=[*goals, *exact.values()])
 

@@ -82,28 +82,19 @@ def advise(scene: Scene, text: str, error: InstructionError, plan: Plan) -> tupl
             except ImrError:
                 continue
             if result.goals is not None:
-                hints.append(
-                    f'this wording works: "{wording(scene, _changed(scene, result.goals))}"'
-                )
+                hints.append(f'this wording works: "{wording(scene, result.goals.changed())}"')
     parts = understood(scene, text, plan)
     if parts:
         hints.append(
-            "understood of the rest: "
-            + "; ".join(one_line(scene, _changed(scene, g)) for g in parts)
+            "understood of the rest: " + "; ".join(one_line(scene, g.changed()) for g in parts)
         )
-        merged = GoalSpec(goals=[g for spec in parts for g in _changed(scene, spec).goals])
+        merged = GoalSpec(goals=[g for spec in parts for g in spec.changed().goals])
         hints.append(f'this wording works for that part: "{wording(scene, merged)}"')
     elif not any(h.startswith("this wording") for h in hints) and error.words:
         example = _example(scene, text)
         if example:
             hints.append(f'a wording I read, for example: "{example}"')
     return tuple(dict.fromkeys(hints))
-
-
-def _changed(scene: Scene, spec: GoalSpec) -> GoalSpec:
-    """Only the workpieces something happens to (the rest stay anyway)."""
-    kept = [g for g in spec.goals if g.processes or g.destination]
-    return GoalSpec(goals=kept) if kept else spec
 
 
 def _example(scene: Scene, text: str) -> str:
