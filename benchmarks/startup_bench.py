@@ -15,6 +15,7 @@ import json
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -24,12 +25,15 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "src" / "imr" / "examples" / "polishing" / "scene.json"
 _SCRIPT = Path(sys.executable).parent / "imr"  # the console script, as users start it
 IMR = [str(_SCRIPT)] if _SCRIPT.exists() else [sys.executable, "-m", "imr.cli"]
+RUN_OUT = Path(tempfile.gettempdir()) / "imr-startup-run"
 COMMANDS: dict[str, list[str]] = {
     "python -c pass": [sys.executable, "-c", "pass"],
     "imr --help": [*IMR, "--help"],
     "imr validate scene.json": [*IMR, "validate", str(SCENE)],
     "imr schema scene": [*IMR, "schema", "scene"],
     "imr examples": [*IMR, "examples"],
+    # the everyday run: plan, schedule, program, sandboxed execution and the report
+    "imr run --example polishing": [*IMR, "run", "--example", "polishing", "--out", str(RUN_OUT)],
 }
 
 
@@ -57,6 +61,9 @@ def main() -> None:
         med = statistics.median(values)
         rows[name] = {"median_s": round(med, 3), "ratio": round(med / base, 1)}
         print(f"| `{name}` | {med:.3f} | {med / base:.1f} |")
+    run = rows["imr run --example polishing"]["median_s"]
+    validate = rows["imr validate scene.json"]["median_s"]
+    print(f"\n`imr run --example polishing` / `imr validate`: {run / validate:.2f}")
     if args.out:
         args.out.write_text(
             json.dumps({"machine": meta, "runs": args.runs, "commands": rows}, indent=2) + "\n"

@@ -9,9 +9,13 @@ from __future__ import annotations
 import socket
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pytest
+
+if TYPE_CHECKING:
+    from imr.plan import TaskPlan
+    from imr.scene import Scene
 
 DATA = Path(__file__).parent / "data"
 _LOOPBACK = {"127.0.0.1", "::1", "localhost"}
@@ -93,3 +97,22 @@ def browser() -> Iterator[Any]:
         chromium = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS, headless=True)
         yield chromium
         chromium.close()
+
+
+def polishing_with(parts: int) -> tuple[Scene, TaskPlan]:
+    """The polishing example's cell with `parts` plates, and the plan its goals compile to."""
+    from imr.examples import example_file
+    from imr.goals import GoalSpec, compile_goals
+    from imr.scene import Scene, load_scene
+
+    scene = load_scene(example_file("polishing", "scene.json"))
+    ids = [f"W{i + 1}" for i in range(parts)]
+    data = scene.model_dump(exclude_defaults=True)
+    for m in data["machines"]:
+        if m.get("workpieces"):
+            m["workpieces"] = ids
+    data["workpieces"] = [{"id": i, "type": "steel plate"} for i in ids]
+    grown = Scene.model_validate(data)
+    wanted = {"processes": ["polish"], "destination": "Conveyor belt"}
+    goals = GoalSpec.model_validate({"goals": [{"workpiece": i, **wanted} for i in ids]})
+    return grown, compile_goals(grown, goals).plan

@@ -16,7 +16,7 @@ from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
 from imr.graph.schedule_graph import left_shift, orient
 from imr.plan import TaskPlan, load_plan
 from imr.scene import Scene, load_scene
-from imr.schedules import Schedule
+from imr.schedules import Schedule, Slot
 from imr.solvers import solve
 from tests.strategies import graphs
 
@@ -107,7 +107,14 @@ def test_schedule_graph_orients_every_edge_by_start_time(graph: DisjunctiveGraph
     result = solve(graph, "fifo")
     assert result.schedule is not None
     f = orient(graph, result.schedule)
-    assert len(f.arcs) == 12 + 3 + 9 + 1
+    # C, then each resource's next operation only: 3 polishes on the table (2 arcs), three
+    # robots with 3 operations each (2 arcs each), and one capacity arc.
+    assert len(f.arcs) == 12 + 2 + 3 * 2 + 1
+    full = list(f.oriented_edges())
+    assert len(full) == 3 + 9  # every edge of D_M and D_R, oriented
+    for arc in full:
+        assert result.schedule.by_op[arc.tail].start < result.schedule.by_op[arc.head].start
+        assert nx.has_path(f.digraph, arc.tail, arc.head)  # implied by the sparse F
     capacity = [(a.tail, a.head) for a in f.arcs if a.kind is ArcKind.CAPACITY]
     assert capacity == [("O3", "O7")]  # W3 enters the two-place table after W1 leaves
     assert f.earliest_starts() == {s.op: s.start for s in result.schedule.slots}
@@ -161,3 +168,27 @@ def test_partner_arcs_make_assembly_wait_for_its_base_and_keep_it_there() -> Non
         assert result.schedule is not None
         slots = result.schedule.by_op
         assert all(slots[t].end <= slots[h].start for t, h, _ in partner)
+
+
+@settings(max_examples=40, deadline=None)
+@given(graphs(flexible=True))
+def test_sparse_f_implies_every_oriented_edge_and_runs_feasibly(graph: DisjunctiveGraph) -> None:
+    """F keeps each resource's next operation and one capacity arc per stay: linear in
+    the operations. It must still order every pair G's edges name, and starting each
+    operation once its F-predecessors end must be a schedule the checker accepts."""
+    result = solve(graph, "fifo")
+    if result.schedule is None:
+        return
+    f = orient(graph, result.schedule)
+    per_stay = sum(len(f.graph.stays_on(m)) for m in f.graph.resources.capacity)
+    resource_arcs = [a for a in f.arcs if a.kind is not ArcKind.CONJUNCTIVE]
+    zones = sum(len(f.graph.zones_of(n)) for n in f.graph.nodes)
+    assert len(resource_arcs) <= 2 * len(f.graph.nodes) + zones + per_stay
+    for arc in f.oriented_edges():
+        assert nx.has_path(f.digraph, arc.tail, arc.head)
+    start = f.earliest_starts()
+    shifted = Schedule.of(
+        [Slot(s.op, start[s.op], start[s.op] + s.end - s.start, s.robot) for s in f.schedule.slots]
+    )
+    assert check_schedule(f.graph, shifted) == []
+    assert shifted.makespan <= result.schedule.makespan

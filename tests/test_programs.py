@@ -20,7 +20,7 @@ from imr.programs import generate_program, parse_program, render_program
 from imr.programs.examples import ProgramExample, load_examples
 from imr.scene import Scene, load_scene
 from imr.solvers import solve
-from tests.conftest import DATA
+from tests.conftest import DATA, polishing_with
 
 
 @pytest.fixture(scope="module")
@@ -167,3 +167,27 @@ def test_the_deterministic_program_reaches_each_program_examples_effects(
     run = execute(example.scene, f, source)
     assert run.executable, run.error
     assert run.status == plan_effects(example.scene, example.plan)
+
+
+def test_a_long_plan_gets_the_compact_program_and_it_runs_to_the_goal() -> None:
+    """Past COMPACT_FROM operations, one wrapper per execution function and one short
+    call per operation: the program grows by a row per operation, and still runs."""
+    from imr.programs.deterministic import COMPACT_FROM
+
+    scene, plan = polishing_with(COMPACT_FROM // 3 + 10)
+    assert len(plan.operations) > COMPACT_FROM
+    schedule = solve(build_graph(scene, plan), "fifo").schedule
+    assert schedule is not None
+    program = generate_program(scene, plan, schedule.allocation, default_tree())
+    assert len(program.wrappers) == len(program.execution_functions)
+    assert len(program.calls) == len(plan.operations)
+    source = render_program(program)
+    small_scene, small_plan = polishing_with(3)
+    small_schedule = solve(build_graph(small_scene, small_plan), "fifo").schedule
+    assert small_schedule is not None
+    small = generate_program(small_scene, small_plan, small_schedule.allocation, default_tree())
+    per_call = (len(source) - len(render_program(small))) / (len(plan.operations) - 9)
+    assert per_call < 100, per_call
+    result = execute(scene, orient(build_graph(scene, plan), schedule), source)
+    assert result.executable, result.error
+    assert set(plan_effects(scene, plan)) <= set(result.status)

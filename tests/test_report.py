@@ -378,3 +378,32 @@ def test_the_highlighter_marks_tokens_and_never_fails() -> None:
     for garbage in ("def (", "'unterminated", "<script>alert(1)</script>", "\x00 ∑ é"):
         code, _ = highlight_line(garbage, None)
         assert "<script>" not in code
+
+
+def test_a_large_run_reports_without_drawing_g_and_with_a_sampled_compact_slider(
+    tmp_path: Path,
+) -> None:
+    """Past MAX_DRAWN_OPERATIONS, G and F are not drawn (graph.json holds them); the step
+    slider stops at most MAX_FRAMES times, and each frame after the first carries only
+    the discs that moved, so the report grows with the cell, not with its square."""
+    from imr.report.layout import MAX_DRAWN_OPERATIONS
+    from imr.report.steps import MAX_FRAMES
+    from tests.conftest import polishing_with
+
+    parts = MAX_DRAWN_OPERATIONS // 3 + 20
+    scene, _ = polishing_with(parts)
+    result = run(scene, "Polish all workpieces and place them on the conveyor belt.")
+    assert result.ok, result.error
+    write_run(result, tmp_path)
+    html = (tmp_path / "report.html").read_text(encoding="utf-8")
+    assert "too many to draw legibly" in html
+    assert not (tmp_path / "graph_G.png").exists()
+    graph = json.loads((tmp_path / "graph.json").read_text(encoding="utf-8"))
+    assert len(graph["machine_groups"]["Polishing table 1"]) == parts  # every polish, one group
+    start = html.index('id="state-data"')
+    data = html[html.index(">", start) + 1 : html.index("</script>", start)]
+    frames = json.loads(data)
+    assert 2 < len(frames) <= MAX_FRAMES
+    assert len(frames[0]["markers"]) == parts
+    moved = [len(f["markers"]) for f in frames[1:]]
+    assert max(moved) < parts / 2 and sum(moved) > 0

@@ -349,3 +349,15 @@ def test_long_error_messages_are_capped() -> None:
 def test_a_job_that_cannot_be_sent_is_a_clean_sandbox_error() -> None:
     result = run_job({"scene": object()}, Limits())
     assert result["error"]["kind"] == "sandbox"
+
+
+def test_the_length_limit_grows_with_the_plan_and_stays_a_limit() -> None:
+    from imr.sandbox.static import MAX_PROGRAM_CHARS, max_program_chars
+
+    calls = "".join(f"home('Robot {i}')\n" for i in range(20_000))  # ~300 kB of calls
+    assert len(calls) > MAX_PROGRAM_CHARS
+    refused = check_program(calls, SKILLS)
+    assert refused and "longer than" in refused[0].message
+    assert not any("longer than" in v.message for v in check_program(calls, SKILLS, 20_000))
+    runaway = calls * (max_program_chars(20_000) // len(calls) + 1)  # still refused
+    assert check_program(runaway, SKILLS, 20_000)[0].message.startswith("the program is longer")

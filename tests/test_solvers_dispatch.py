@@ -16,7 +16,8 @@ from imr.graph.schedule_graph import left_shift, orient
 from imr.schedules import Schedule, Slot
 from imr.solvers import SolverOptions, solve
 from imr.solvers.bounds import heads_and_tails, jackson_preemptive, lower_bound
-from imr.solvers.dispatch import Rule, run_rule, sample_mwkr
+from imr.solvers.dispatch import Rule, priority, run_rule, sample_mwkr
+from imr.solvers.listing import Priority, State, list_schedule
 from tests.strategies import brute_force_optimum, graphs
 
 PROPERTY = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -102,3 +103,59 @@ def test_the_fast_left_shift_is_the_schedule_graph_one(
         [Slot(s.op, start[s.op], start[s.op] + s.end - s.start, s.robot) for s in stretched.slots]
     )
     assert left_shift(graph, stretched) == expected
+
+
+def _naive_list_schedule(graph: DisjunctiveGraph, priority: Priority) -> Schedule | None:
+    """The plain list scheduler: every ready operation tried in priority order at each
+    event. `list_schedule` groups the ready ones by what they need; it must agree."""
+    from collections import defaultdict
+
+    state = State(graph)
+    waiting = {n.id: len(graph.predecessors[n.id]) for n in graph.nodes}
+    after: dict[str, list[str]] = defaultdict(list)
+    for op, preds in graph.predecessors.items():
+        for p in preds:
+            after[p].append(op)
+    queue = [(priority(n, 0), n.id) for n in graph.nodes if waiting[n.id] == 0]
+    ending: dict[int, list[str]] = defaultdict(list)
+    t = 0
+    while len(state.slots) < len(graph.nodes):
+        queue.sort()
+        for entry in list(queue):
+            if state.try_start(graph.by_id[entry[1]], t):
+                queue.remove(entry)
+                ending[state.slots[entry[1]].end].append(entry[1])
+        future = [e for e in ending if e > t]
+        if not future:
+            return None
+        t = min(future)
+        for done in ending.pop(t):
+            for succ in after[done]:
+                waiting[succ] -= 1
+                if waiting[succ] == 0:
+                    queue.append((priority(graph.by_id[succ], t), succ))
+    return Schedule.of(state.slots)
+
+
+@settings(max_examples=60, deadline=None)
+@given(graphs(flexible=False), st.sampled_from(list(Rule)), st.booleans())
+def test_grouped_list_scheduling_starts_what_trying_every_operation_would(
+    graph: DisjunctiveGraph, rule: Rule, flexible: bool
+) -> None:
+    graph = unallocate(graph) if flexible else graph
+    rank = priority(graph, rule)
+    expected = _naive_list_schedule(graph, rank)
+    got = list_schedule(graph, rank).schedule
+    assert (got is None) == (expected is None)
+    if got is not None and expected is not None:
+        assert got.by_op == expected.by_op
+
+
+@pytest.mark.parametrize("rule", list(Rule))
+def test_grouped_list_scheduling_agrees_on_a_line_of_many_parts(rule: Rule) -> None:
+    scene, plan = line_with_operations(300, 4, seed=3)
+    for graph in (build_graph(scene, plan), unallocate(build_graph(scene, plan))):
+        rank = priority(graph, rule)
+        got, expected = list_schedule(graph, rank).schedule, _naive_list_schedule(graph, rank)
+        assert got is not None and expected is not None
+        assert got.by_op == expected.by_op

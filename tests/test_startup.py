@@ -47,7 +47,7 @@ def test_a_light_command_imports_no_heavy_module(args: tuple[str, ...]) -> None:
 
 def test_the_probe_sees_heavy_modules_where_they_are_used() -> None:
     """The check above could pass by looking wrongly: a command that schedules loads them."""
-    loaded = _modules("schedule", "--example", "polishing")
+    loaded = _modules("schedule", "--example", "polishing", "--solver", "cpsat")
     assert {"ortools", "imr.solvers"} <= loaded
 
 
@@ -123,3 +123,21 @@ def test_each_command_loaded_alone_is_still_a_command_of_imr() -> None:
         stdout, stderr = proc.communicate(timeout=120)
         assert proc.returncode == 0, (name, stderr[-300:])
         assert f"Usage: imr {name} " in stdout, (name, stdout[:300])
+
+
+def test_the_offline_run_with_fifo_loads_neither_the_llm_client_nor_or_tools(
+    tmp_path: Path,
+) -> None:
+    """`imr run --example polishing` (FIFO, no model): openai and OR-Tools are the two
+    slowest imports, and such a run uses neither."""
+    loaded = _modules("run", "--example", "polishing", "--out", str(tmp_path / "run"))
+    assert (tmp_path / "run" / "report.html").is_file()  # the run did happen
+    assert "imr.pipeline" in loaded
+    assert not loaded & {"openai", "ortools"}, sorted(loaded & {"openai", "ortools"})
+
+
+def test_a_cpsat_run_loads_or_tools(tmp_path: Path) -> None:
+    """The check above could pass by the probe missing OR-Tools: asking for CP-SAT loads it."""
+    out = str(tmp_path / "run")
+    loaded = _modules("run", "--example", "polishing", "--solver", "cpsat", "--out", out)
+    assert "ortools" in loaded

@@ -87,22 +87,27 @@ def _exclusivity(graph: DisjunctiveGraph, schedule: Schedule) -> Iterable[str]:
         yield from _no_overlap(f"machine {machine}", slots)
 
 
-def _chain(graph: DisjunctiveGraph, workpiece: str) -> list[str]:
-    """The workpiece's own operations in order (arcs to other workpieces are not followed)."""
+def _chains(graph: DisjunctiveGraph) -> dict[str, list[str]]:
+    """Each workpiece's own operations in order (arcs to other workpieces are not
+    followed), all in one pass over C."""
     wp_of = {n.id: n.workpiece for n in graph.nodes}
-    nxt = {
-        a.tail: a.head
-        for a in graph.conjunctive
-        if wp_of.get(a.head, workpiece) == workpiece and wp_of.get(a.tail, workpiece) == workpiece
-    }
-    firsts = [
-        a.head for a in graph.conjunctive if a.tail == SOURCE and wp_of.get(a.head) == workpiece
-    ]
-    out: list[str] = []
-    cur = firsts[0] if firsts else TERMINAL
-    while cur != TERMINAL and cur not in out:
-        out.append(cur)
-        cur = nxt.get(cur, TERMINAL)
+    nxt: dict[str, str] = {}
+    firsts: dict[str, str] = {}
+    for a in graph.conjunctive:
+        if a.tail == SOURCE and a.head in wp_of:
+            firsts.setdefault(wp_of[a.head], a.head)
+        elif a.tail in wp_of and wp_of.get(a.head, wp_of[a.tail]) == wp_of[a.tail]:
+            nxt[a.tail] = a.head
+    out: dict[str, list[str]] = {}
+    for workpiece, first in firsts.items():
+        chain: list[str] = []
+        seen: set[str] = set()
+        cur = first
+        while cur != TERMINAL and cur not in seen:
+            chain.append(cur)
+            seen.add(cur)
+            cur = nxt.get(cur, TERMINAL)
+        out[workpiece] = chain
     return out
 
 
@@ -112,9 +117,10 @@ def _occupancy(
     """Machine -> (from, until, workpiece) intervals during which the workpiece takes a place."""
     nodes = graph.by_id
     out: dict[str, list[tuple[float, float, str]]] = defaultdict(list)
+    chains = _chains(graph)
     for workpiece, machine in graph.resources.initial_location.items():
         since: float = 0
-        for oid in _chain(graph, workpiece):
+        for oid in chains.get(workpiece, ()):
             node, slot = nodes[oid], schedule.by_op.get(oid)
             if node.type != "transport" or slot is None or node.machine_2 is None:
                 continue

@@ -7,7 +7,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager, suppress
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from imr.errors import GoalsError, ImrError, InstructionError, Problem, UserError
@@ -74,16 +74,29 @@ class RunResult:
 
     @property
     def goal(self) -> list[str]:
-        return [] if self.planned is None else plan_effects(self.scene, self.planned.plan)
+        return list(self._outcome()[0])
 
     @property
     def reached(self) -> list[str]:
-        status = set(self.execution.status) if self.execution else set()
-        return [g for g in self.goal if g in status]
+        return list(self._outcome()[1])
 
     @property
     def missed(self) -> list[str]:
-        return [g for g in self.goal if g not in set(self.reached)]
+        return list(self._outcome()[2])
+
+    def _outcome(self) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]:
+        """Goal, reached and missed, computed once per plan and execution (the goal
+        follows the plan's effects, which cost a pass over the plan)."""
+        key = (self.planned, self.execution)  # compared by identity: they are replaced, not changed
+        cached = self.__dict__.get("_outcome_cache")
+        if cached is not None and cached[0][0] is key[0] and cached[0][1] is key[1]:
+            return cached[1]  # type: ignore[no-any-return]
+        goal = () if self.planned is None else tuple(plan_effects(self.scene, self.planned.plan))
+        status = set(self.execution.status) if self.execution else set()
+        reached = tuple(g for g in goal if g in status)
+        missed = tuple(g for g in goal if g not in status)
+        self.__dict__["_outcome_cache"] = (key, (goal, reached, missed))
+        return goal, reached, missed
 
     @property
     def stop(self) -> StopRecord | None:
@@ -169,14 +182,18 @@ Progress = Callable[[str, str], None]  # (stage, "start" | "done")
 
 
 @contextmanager
-def _stage(result: RunResult, name: str, progress: Progress | None) -> Iterator[None]:
+def _stage(
+    result: RunResult, name: str, progress: Progress | None, part_of: str | None = None
+) -> Iterator[None]:
+    """Time stage `name`; `part_of`: the stage a failure is reported in (the check that
+    a plan fits the machines is timed apart but belongs to planning)."""
     if progress:
         progress(name, "start")
     began = time.perf_counter()
     try:
         yield
     except ImrError as exc:
-        result.error, result.failed_stage = exc, name
+        result.error, result.failed_stage = exc, part_of or name
         raise
     finally:
         result.timings[name] = time.perf_counter() - began
@@ -207,9 +224,15 @@ def run(
 def _check_schedulable(scene: Scene, plan: TaskPlan, opts: RunOptions) -> None:
     """A plan the planner routed is accepted only if some order of its operations fits
     the machines' capacities: parts that must pass through one-place machines can block
-    each other in every order, which no per-workpiece check sees. CP-SAT decides it in a
-    moment for cells of this size; a plan it cannot decide in time goes on."""
-    verdict = solve(build_graph(scene, plan), "cpsat", SolverOptions(2.0, 1))
+    each other in every order, which no per-workpiece check sees. Any schedule proves
+    the plan can be done, so FIFO and the dispatching rules answer first (milliseconds);
+    only when all of them get stuck does CP-SAT decide it (a plan it cannot decide in
+    2 s goes on)."""
+    graph = build_graph(scene, plan)
+    for heuristic in ("fifo", "dispatch"):
+        if solve(graph, heuristic).schedule is not None:
+            return
+    verdict = solve(graph, "cpsat", SolverOptions(2.0, 1))
     if verdict.status is not SolveStatus.INFEASIBLE:
         return
     tight = [m.id for m in scene.machines if m.capacity is not None
@@ -249,7 +272,8 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
         else:
             planner = get_planner(opts.planner, opts.llm, opts.repair_rounds)
             result.planned = planner.plan(scene, instruction)
-        if result.planned.flexible:
+    if result.planned.flexible:
+        with _stage(result, "check", None, part_of="plan"):
             _check_schedulable(scene, result.planned.plan, opts)
     with _stage(result, "graph", progress):
         result.graph = build_graph(scene, result.planned.plan)
@@ -260,6 +284,8 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
                 f"no schedule for the plan ({result.solved.status.value}): {result.solved.message}"
             )
         result.f = orient(result.graph, result.solved.schedule)
+        if result.f.schedule is not result.solved.schedule:  # F started something earlier
+            result.solved = replace(result.solved, schedule=result.f.schedule)
     with _stage(result, "program", progress):
         inputs = GenerationInputs(
             scene, result.planned.plan, result.f, opts.tree, opts.llm, opts.repair_rounds

@@ -67,7 +67,8 @@ def execute(
     the recorded state to start from and the parts to put down first (a resume). F may be
     None when nothing is left to run but the put-downs."""
     began = time.perf_counter()
-    violations = check_program(program, SKILLS)
+    operations = 0 if f is None else len(f.graph.nodes)
+    violations = check_program(program, SKILLS, operations)
     if violations:
         first = violations[0]
         error = ExecutionError(kind=ErrorKind.STATIC, line=first.line, message=first.message)
@@ -83,7 +84,7 @@ def execute(
         job |= {"faults": faults.to_json(), "on_fault": on_fault}
     if start:
         job["start"] = start
-    raw = run_job(job, limits or Limits())
+    raw = run_job(job, limits or Limits.for_plan(operations))
     try:
         result = ExecutionResult.model_validate(raw)
     except ValidationError as exc:

@@ -15,7 +15,7 @@ import ast
 import builtins
 import io
 import traceback
-from collections import defaultdict
+from collections import defaultdict, deque
 from dataclasses import dataclass
 from typing import Any
 
@@ -106,26 +106,32 @@ def _literal_args(call: ast.Call) -> tuple[str, list[Any]]:
         raise ProgramFault("function call arguments must be literals", call.lineno) from None
 
 
-def _matches(args: list[Any], op: OpRun) -> bool:
+def _key(args: list[Any]) -> tuple[Any, ...] | None:
+    """What a call says it does, as (type, workpiece, machine_1, machine_2, robot)."""
     if len(args) != 5 or not isinstance(args[0], str):
-        return False
-    kind = _TYPE_ALIASES.get(args[0].strip().lower())
-    return [kind, *args[1:]] == [op.type, op.workpiece, op.machine_1, op.machine_2, op.robot]
+        return None
+    if not all(a is None or isinstance(a, str) for a in args[1:]):
+        return None
+    return (_TYPE_ALIASES.get(args[0].strip().lower()), *args[1:])
 
 
 def _assign_calls(calls: list[ast.Call], ops: list[OpRun]) -> dict[str, tuple[str, list[Any], int]]:
     """Match each function call to the first unmatched operation with the same arguments."""
+    waiting: dict[tuple[Any, ...], deque[OpRun]] = defaultdict(deque)
+    for o in ops:
+        waiting[(o.type, o.workpiece, o.machine_1, o.machine_2, o.robot)].append(o)
     assigned: dict[str, tuple[str, list[Any], int]] = {}
     for call in calls:
         name, args = _literal_args(call)
-        op = next((o for o in ops if o.id not in assigned and _matches(args, o)), None)
-        if op is None:
+        key = _key(args)
+        queue = waiting.get(key) if key is not None else None
+        if not queue:
             raise ProgramFault(
                 f"function call {name}{tuple(args)!r} matches no operation of the plan "
                 "(expected (type, workpiece, machine_1, machine_2, robot))",
                 call.lineno,
             )
-        assigned[op.id] = (name, args, call.lineno)
+        assigned[queue.popleft().id] = (name, args, call.lineno)
     for op in ops:
         if op.id not in assigned:
             raise ProgramFault(
@@ -186,9 +192,9 @@ class Engine:
         safe["print"] = self._print
         return {"__builtins__": safe, **bind(self.world)}
 
-    def _release(self, t: int) -> None:
-        for op in self.ops:
-            if op.end != t or op.id in self.blocked:
+    def _release(self, ending: list[OpRun]) -> None:
+        for op in ending:
+            if op.id in self.blocked:
                 continue
             for machine, holder in list(self.world.busy.items()):
                 if holder == op.id:
@@ -227,10 +233,15 @@ class Engine:
         done: set[str] = set()
         running: dict[str, OpRun] = {}
         horizon = max((o.end for o in self.ops), default=0)
-        for t in range(horizon + 1):
-            self._release(t)
-            done |= {o.id for o in self.ops if o.end <= t}
-            for op in (o for o in self.ops if o.start == t):
+        starting: dict[int, list[OpRun]] = defaultdict(list)
+        ending: dict[int, list[OpRun]] = defaultdict(list)
+        for o in self.ops:  # already in (start, index) order
+            starting[o.start].append(o)
+            ending[o.end].append(o)
+        for t in sorted({0, *starting, *ending}):  # nothing happens between these instants
+            self._release(ending.get(t, []))
+            done |= {o.id for o in ending.get(t, [])}
+            for op in starting.get(t, []):
                 if self._held_back(op):
                     continue
                 self.world.step, self.world.operation, self.world.operation_robot = (

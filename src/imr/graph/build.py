@@ -12,13 +12,14 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
-from itertools import combinations, pairwise
+from itertools import pairwise
 
 from imr.graph.model import (
     SOURCE,
     TERMINAL,
     Arc,
     ArcKind,
+    Disjunctions,
     DisjunctiveGraph,
     Node,
     Resources,
@@ -59,7 +60,7 @@ def nodes(scene: Scene, plan: TaskPlan) -> tuple[Node, ...]:
     return tuple(found)
 
 
-def zone_edges(all_nodes: Iterable[Node], zones: Mapping[str, frozenset[str]]) -> tuple[Arc, ...]:
+def zone_edges(all_nodes: Iterable[Node], zones: Mapping[str, frozenset[str]]) -> Disjunctions:
     """D_Z: between every two operations that reach into the same interference zone."""
     by_zone: dict[str, list[Node]] = defaultdict(list)
     for n in all_nodes:
@@ -79,15 +80,18 @@ def conjunctive_arcs(chains: Iterable[Sequence[str]]) -> tuple[Arc, ...]:
     return tuple(arcs)
 
 
-def _pairwise_by(group: Mapping[str, list[Node]], kind: ArcKind) -> tuple[Arc, ...]:
-    return tuple(
-        Arc(a.id, b.id, kind, resource)
-        for resource, members in group.items()
-        for a, b in combinations(sorted(members, key=lambda n: n.index), 2)
+def _pairwise_by(group: Mapping[str, list[Node]], kind: ArcKind) -> Disjunctions:
+    """Every two members of a group, kept as the groups (see `Disjunctions`)."""
+    return Disjunctions(
+        kind,
+        tuple(
+            (resource, tuple(n.id for n in sorted(members, key=lambda n: n.index)))
+            for resource, members in group.items()
+        ),
     )
 
 
-def machine_edges(all_nodes: Iterable[Node], exclusive: frozenset[str]) -> tuple[Arc, ...]:
+def machine_edges(all_nodes: Iterable[Node], exclusive: frozenset[str]) -> Disjunctions:
     by_machine: dict[str, list[Node]] = defaultdict(list)
     for n in all_nodes:
         if n.processing_machine in exclusive:
@@ -95,7 +99,7 @@ def machine_edges(all_nodes: Iterable[Node], exclusive: frozenset[str]) -> tuple
     return _pairwise_by(by_machine, ArcKind.MACHINE)
 
 
-def robot_edges(all_nodes: Iterable[Node]) -> tuple[Arc, ...]:
+def robot_edges(all_nodes: Iterable[Node]) -> Disjunctions:
     by_robot: dict[str, list[Node]] = defaultdict(list)
     for n in all_nodes:
         if n.robot is not None:

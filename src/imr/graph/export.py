@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import json
 from collections import defaultdict
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict
 from typing import Any
 
-from imr.graph.model import SOURCE, TERMINAL, Arc, ArcKind, DisjunctiveGraph, Node
+from imr.graph.model import SOURCE, TERMINAL, Arc, ArcKind, Disjunctions, DisjunctiveGraph, Node
 from imr.graph.schedule_graph import ScheduleGraph
 
 _STYLE = {
@@ -33,26 +33,59 @@ def _arc_json(arc: Arc) -> dict[str, Any]:
     return {"from": arc.tail, "to": arc.head, "kind": arc.kind.value, "resource": arc.resource}
 
 
+#: Disjunctive edges listed one by one in graph.json and graph.dot up to this many; a
+#: larger G (a robot with n operations has n (n - 1) / 2 of them) is written as its
+#: groups only, which say the same: every two operations of a group share its resource.
+MAX_LISTED_EDGES = 20_000
+
+
+def _groups(edges: Sequence[Arc], graph: DisjunctiveGraph) -> dict[str, list[str]]:
+    if isinstance(edges, Disjunctions):
+        return {resource: list(members) for resource, members in edges.groups}
+    found: dict[str, dict[str, None]] = defaultdict(dict)
+    for arc in edges:
+        found[str(arc.resource)].update({arc.tail: None, arc.head: None})
+    return {r: sorted(m, key=lambda op: graph.by_id[op].index) for r, m in found.items()}
+
+
+def _listed(graph: DisjunctiveGraph) -> bool:
+    edges = (graph.machine_edges, graph.robot_edges, graph.zone_edges)
+    return sum(len(e) for e in edges) <= MAX_LISTED_EDGES
+
+
 def graph_to_json(graph: DisjunctiveGraph, f: ScheduleGraph | None = None) -> dict[str, Any]:
-    """G (and F when given) as one JSON document."""
+    """G (and F when given) as one JSON document. The disjunctive edges are listed one
+    by one while there are at most `MAX_LISTED_EDGES` of them, and always as groups."""
+    listed = _listed(graph)
     doc: dict[str, Any] = {
         "name": graph.name,
         "source": SOURCE,
         "terminal": TERMINAL,
         "vertices": [_vertex(n) for n in graph.nodes],
         "conjunctive": [_arc_json(a) for a in graph.conjunctive],
-        "machine_disjunctive": [_arc_json(a) for a in graph.machine_edges],
-        "robot_disjunctive": [_arc_json(a) for a in graph.robot_edges],
+        "machine_groups": _groups(graph.machine_edges, graph),
+        "robot_groups": _groups(graph.robot_edges, graph),
         "capacity": dict(graph.resources.capacity),
         "exclusive_machines": sorted(graph.resources.exclusive_machines),
     }
+    if listed:
+        doc["machine_disjunctive"] = [_arc_json(a) for a in graph.machine_edges]
+        doc["robot_disjunctive"] = [_arc_json(a) for a in graph.robot_edges]
+    else:
+        doc["disjunctive_edges_not_listed"] = sum(
+            len(e) for e in (graph.machine_edges, graph.robot_edges, graph.zone_edges)
+        )
     if graph.zone_edges or graph.resources.zones:  # only where the scene has zones
-        doc["zone_disjunctive"] = [_arc_json(a) for a in graph.zone_edges]
+        doc["zone_groups"] = _groups(graph.zone_edges, graph)
+        if listed:
+            doc["zone_disjunctive"] = [_arc_json(a) for a in graph.zone_edges]
         doc["zones"] = {z: sorted(m) for z, m in graph.resources.zones.items()}
     if graph.time_unit != "step":
         doc["time_unit"] = graph.time_unit
     if f is not None:
         doc["schedule_graph"] = [_arc_json(a) for a in f.arcs]
+        if listed and _listed(f.graph):  # every edge oriented, for drawings of F
+            doc["schedule_graph_oriented"] = [_arc_json(a) for a in f.oriented_edges()]
         doc["schedule"] = f.schedule.to_json()
     return doc
 
@@ -85,8 +118,10 @@ def _dot_lines(graph: DisjunctiveGraph, arcs: Iterable[Arc], directed: bool) -> 
 
 
 def graph_to_dot(graph: DisjunctiveGraph) -> str:
-    """G: disjunctive edges undirected."""
-    arcs = (*graph.conjunctive, *graph.machine_edges, *graph.robot_edges, *graph.zone_edges)
+    """G: disjunctive edges undirected (C alone when there are too many to list)."""
+    arcs: tuple[Arc, ...] = tuple(graph.conjunctive)
+    if _listed(graph):
+        arcs += (*graph.machine_edges, *graph.robot_edges, *graph.zone_edges)
     return "\n".join(_dot_lines(graph, arcs, directed=False)) + "\n"
 
 

@@ -7,10 +7,12 @@ graph alone is a complete scheduling problem for every solver and for the checke
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from functools import cached_property
+from itertools import combinations
+from typing import overload
 
 SOURCE = "S"
 TERMINAL = "T"
@@ -76,6 +78,41 @@ class Arc:
     resource: str | None = None
 
 
+@dataclass(frozen=True, eq=False)
+class Disjunctions(Sequence[Arc]):
+    """A set of disjunctive edges kept as its groups: every two members of a group share
+    the group's resource. A robot with n operations has n (n - 1) / 2 edges, so a cell of
+    thousands of operations would hold millions of them; the groups are linear, and the
+    edges are produced only when something iterates over them (a drawing of a small G)."""
+
+    kind: ArcKind
+    groups: tuple[tuple[str, tuple[str, ...]], ...] = ()  # (resource, members by index)
+
+    def __iter__(self) -> Iterator[Arc]:
+        for resource, members in self.groups:
+            for a, b in combinations(members, 2):
+                yield Arc(a, b, self.kind, resource)
+
+    def __len__(self) -> int:
+        return sum(len(m) * (len(m) - 1) // 2 for _, m in self.groups)
+
+    def __bool__(self) -> bool:
+        return any(len(m) > 1 for _, m in self.groups)
+
+    @overload
+    def __getitem__(self, index: int) -> Arc: ...
+    @overload
+    def __getitem__(self, index: slice) -> Sequence[Arc]: ...
+    def __getitem__(self, index: int | slice) -> Arc | Sequence[Arc]:
+        return tuple(self)[index]
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Sequence) and tuple(self) == tuple(other)
+
+    def __hash__(self) -> int:
+        return hash((self.kind, self.groups))
+
+
 @dataclass(frozen=True)
 class Stay:
     """Workpiece `workpiece` occupies `machine` from the start of `enter` (None: from time
@@ -105,15 +142,17 @@ class DisjunctiveGraph:
 
     nodes: tuple[Node, ...]
     conjunctive: tuple[Arc, ...]
-    machine_edges: tuple[Arc, ...]
-    robot_edges: tuple[Arc, ...]
+    machine_edges: Sequence[Arc]  # a `Disjunctions` when built from a plan
+    robot_edges: Sequence[Arc]
     resources: Resources
     stays: tuple[Stay, ...] = ()
     name: str = ""
-    zone_edges: tuple[Arc, ...] = ()  # D_Z: operations that reach into one zone
+    zone_edges: Sequence[Arc] = ()  # D_Z: operations that reach into one zone
     time_unit: str = "step"  # "s" when the scene gives times (imr.timing)
 
     def zones_of(self, node: Node) -> tuple[str, ...]:
+        if not self.resources.zones:
+            return ()
         return touched_zones(node, self.resources.zones)
 
     @cached_property
@@ -143,8 +182,15 @@ class DisjunctiveGraph:
                     seen.setdefault(r)
         return tuple(seen)
 
+    @cached_property
+    def _stays_by_machine(self) -> dict[str, tuple[Stay, ...]]:
+        found: dict[str, list[Stay]] = {}
+        for s in self.stays:
+            found.setdefault(s.machine, []).append(s)
+        return {m: tuple(v) for m, v in found.items()}
+
     def stays_on(self, machine: str) -> tuple[Stay, ...]:
-        return tuple(s for s in self.stays if s.machine == machine)
+        return self._stays_by_machine.get(machine, ())
 
     def total_duration(self) -> int:
         """Every operation one after another, each at its longest: a horizon no schedule

@@ -12,17 +12,17 @@ import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
-
-import openai
+from typing import TYPE_CHECKING, Any, Protocol
 
 from imr.errors import ImrError, UserError
 from imr.llm.cache import ResponseCache
 from imr.llm.config import LOCAL_PLACEHOLDER_KEY, LLMConfig
 
+if TYPE_CHECKING:
+    import openai
+
 Message = dict[str, str]
 MODES = ("json_schema", "json_object", "prompt")
-_RETRYABLE = (openai.RateLimitError, openai.APITimeoutError, openai.APIConnectionError)
 
 
 class LLMConfigError(UserError):
@@ -120,6 +120,8 @@ class OpenAIBackend:
             )
         self.config = config
         self.model: str = config.model
+        import openai  # here, not at the top: an offline run never loads the client
+
         self.client = client or openai.OpenAI(
             base_url=config.endpoint(),
             api_key=key or LOCAL_PLACEHOLDER_KEY,
@@ -192,6 +194,9 @@ class OpenAIBackend:
     def _call(
         self, messages: Sequence[Message], schema: dict[str, Any] | None, mode: str = "prompt"
     ) -> Completion:
+        import openai
+
+        retryable = (openai.RateLimitError, openai.APITimeoutError, openai.APIConnectionError)
         request = self._request(messages, schema, mode)
         structured = "response_format" in request
         wait = self.config.backoff
@@ -215,7 +220,7 @@ class OpenAIBackend:
                 if structured:
                     raise _ModeRefused from None
                 error: Exception = exc
-            except _RETRYABLE as exc:
+            except retryable as exc:
                 error = exc
             if attempt == self.config.max_retries:
                 raise self._gave_up(error)
@@ -224,6 +229,8 @@ class OpenAIBackend:
         raise AssertionError("unreachable")
 
     def _gave_up(self, error: Exception) -> ImrError:
+        import openai
+
         url = self.config.endpoint()
         if isinstance(error, openai.APIConnectionError) and not isinstance(
             error, openai.APITimeoutError

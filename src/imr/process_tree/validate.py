@@ -12,8 +12,6 @@ from __future__ import annotations
 import ast
 from collections.abc import Iterable, Iterator
 
-import networkx as nx
-
 from imr.errors import Problem
 from imr.process_tree.conditions import ConditionError, parse_condition
 from imr.process_tree.model import ProcessTree, TreeNode
@@ -42,16 +40,44 @@ def _references(tree: ProcessTree) -> Iterable[Problem]:
 
 
 def _shape(tree: ProcessTree) -> Iterable[Problem]:
-    g = nx.DiGraph([(n.index, i) for n in tree.nodes for i in n.next if i in tree.by_index])
-    g.add_nodes_from(tree.by_index)
-    if not nx.is_directed_acyclic_graph(g):
-        cycle = " -> ".join(str(u) for u, _ in nx.find_cycle(g))
-        yield Problem("tree", f"has a cycle: {cycle}")
+    after = {n.index: [i for i in n.next if i in tree.by_index] for n in tree.nodes}
+    cycle = _cycle(after)
+    if cycle:
+        yield Problem("tree", f"has a cycle: {' -> '.join(map(str, cycle))}")
         return
-    reachable = set(tree.start) | {d for s in tree.start if s in g for d in nx.descendants(g, s)}
+    reachable: set[int] = set()
+    todo = [s for s in tree.start if s in after]
+    while todo:
+        i = todo.pop()
+        if i not in reachable:
+            reachable.add(i)
+            todo += after[i]
     for n in tree.nodes:
         if n.index not in reachable:
             yield Problem(_node(n), "is unreachable from the start")
+
+
+def _cycle(after: dict[int, list[int]]) -> list[int]:
+    """The nodes of one cycle in order, or [] (a depth-first search; trees are small)."""
+    state: dict[int, int] = {}  # 1: on the current path, 2: done
+    path: list[int] = []
+
+    def visit(i: int) -> list[int]:
+        state[i] = 1
+        path.append(i)
+        for j in after.get(i, ()):
+            if state.get(j) == 1:
+                return path[path.index(j) :]
+            if j not in state and (found := visit(j)):
+                return found
+        state[i] = 2
+        path.pop()
+        return []
+
+    for i in after:
+        if i not in state and (found := visit(i)):
+            return found
+    return []
 
 
 def _snippet(n: TreeNode) -> Iterable[Problem]:

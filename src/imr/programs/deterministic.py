@@ -3,7 +3,9 @@
 For each operation, the branch is chosen by evaluating node conditions against its robot,
 machines and workpiece (`imr.process_tree.choose_branch`); the branch's snippets become
 one execution function, shared by every operation with the same branch; each operation
-gets a wrapper and a function call. A branch that does not fit, or fits twice, is an
+gets a wrapper and a function call, as in the paper's figure. A plan of more than
+`COMPACT_FROM` operations gets the compact form instead: one wrapper per execution
+function, so the program grows by one short call per operation. A branch that does not fit, or fits twice, is an
 error naming the operation and the nodes.
 """
 
@@ -23,6 +25,9 @@ from imr.programs.model import (
     WrapperFunction,
 )
 from imr.scene.models import Scene
+
+#: From this many operations on, wrappers are shared (see the module).
+COMPACT_FROM = 100
 
 
 def _context(scene: Scene, op: Operation, robot: str) -> Context:
@@ -55,7 +60,10 @@ def generate_program(
     """P for the plan's operations, each done by `allocation[op.id]`."""
     functions: dict[tuple[str, tuple[int, ...]], ExecutionFunction] = {}
     counts: dict[str, int] = {}
-    wrappers, calls = [], []
+    wrappers: list[WrapperFunction] = []
+    calls: list[FunctionCall] = []
+    shared: dict[str, WrapperFunction] = {}  # the compact form: execution function -> wrapper
+    compact = len(plan.operations) > COMPACT_FROM
     for i, op in enumerate(plan.operations):
         robot = allocation[op.id]
         kind = op.type.value
@@ -65,15 +73,17 @@ def generate_program(
             counts[kind] = counts.get(kind, 0) + 1
             functions[key] = _function(tree, f"{kind}_{counts[kind]}", kind, path)
         target = functions[key]
-        wrapper = f"operation{i + 1}"
-        wrappers.append(
-            WrapperFunction(
-                name=wrapper, target=target.name, arguments=[FROM_WRAPPER[p] for p in target.params]
+        name = f"run_{target.name}" if compact else f"operation{i + 1}"
+        if name not in shared:
+            wrapper = WrapperFunction(
+                name=name, target=target.name, arguments=[FROM_WRAPPER[p] for p in target.params]
             )
-        )
+            wrappers.append(wrapper)
+            if compact:
+                shared[name] = wrapper
         calls.append(
             FunctionCall(
-                function=wrapper,
+                function=name,
                 operation_type=TYPE_LABEL[kind],
                 workpiece=op.workpiece,
                 machine_1=op.machine_1,

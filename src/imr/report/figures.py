@@ -23,7 +23,9 @@ from imr.report.layout import (
     bend,
     convex_hull,
     curve,
+    drawn_arcs,
     graph_layout,
+    too_large_to_draw,
 )
 from imr.report.load import RunFiles
 from imr.report.svg_cell import CellDrawing, short
@@ -99,14 +101,7 @@ def cell_png(drawing: CellDrawing, path: Path) -> Path:
 def graph_png(doc: dict[str, Any], which: str, allocation: dict[str, str], path: Path) -> Path:
     layout = graph_layout(doc)
     fig, ax = _figure(layout.width, layout.height)
-    if which == "F":
-        arcs = list(doc.get("schedule_graph") or [])
-    else:
-        arcs = [
-            *(doc.get("conjunctive") or []),
-            *(doc.get("machine_disjunctive") or []),
-            *(doc.get("robot_disjunctive") or []),
-        ]
+    arcs = drawn_arcs(doc, which)
     curves: dict[str, list[list[XY]]] = {}
     heads: dict[str, list[list[XY]]] = {}
     for arc in arcs:
@@ -169,7 +164,8 @@ def write_figures(files: RunFiles, drawing: CellDrawing | None, out: Path) -> li
     written = []
     if drawing is not None:
         written.append(cell_png(drawing, out / "cell.png"))
-    if files.graph is not None and files.graph.get("vertices"):
+    drawable = files.graph is not None and too_large_to_draw(files.graph) is None
+    if files.graph is not None and files.graph.get("vertices") and drawable:
         written.append(graph_png(files.graph, "G", files.allocation, out / "graph_G.png"))
         if "schedule_graph" in files.graph:
             written.append(graph_png(files.graph, "F", files.allocation, out / "graph_F.png"))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 from matplotlib import colormaps
@@ -49,11 +50,18 @@ def write_gantt(
     fig = Figure(figsize=(width, height))  # not pyplot: the web app draws from threads
     FigureCanvasAgg(fig)
     ax = fig.subplots()
+    row_of = {name: i for i, name in enumerate(names)}
+    colour_of = {w: colours(i % 20) for i, w in enumerate(workpieces)}
+    bars: dict[int, tuple[list[tuple[int, int]], list[Any]]] = {}
+    for slot in schedule.slots:  # one call per row: thousands of bars draw in a moment
+        y = row_of[rows[slot.op]]
+        spans, fills = bars.setdefault(y, ([], []))
+        spans.append((slot.start, slot.end - slot.start))
+        fills.append(colour_of[graph.by_id[slot.op].workpiece])
+    for y, (spans, fills) in bars.items():
+        ax.broken_barh(spans, (y - 0.4, 0.8), facecolors=fills, edgecolor="black")
     for slot in schedule.slots:
-        node = graph.by_id[slot.op]
-        y = names.index(rows[slot.op])
-        colour = colours(workpieces.index(node.workpiece) % 20)
-        ax.barh(y, slot.end - slot.start, left=slot.start, color=colour, edgecolor="black")
+        y = row_of[rows[slot.op]]
         fits = (slot.end - slot.start) * per_unit >= 5.5 * len(slot.op) + 2
         if len(graph.nodes) <= 200 and fits:
             ax.text((slot.start + slot.end) / 2, y, slot.op, ha="center", va="center", fontsize=8)

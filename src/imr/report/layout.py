@@ -167,6 +167,36 @@ def is_partner(arc: dict[str, Any]) -> bool:
     return str(arc.get("resource") or "").startswith("partner")
 
 
+#: G and F are drawn up to this many operations: beyond, one row per workpiece and one
+#: column per operation stop being legible, and drawing every edge would cost more than
+#: the rest of the report (graph.json still holds them).
+MAX_DRAWN_OPERATIONS = 150
+
+
+def too_large_to_draw(doc: dict[str, Any]) -> str | None:
+    """Why G and F are not drawn, or None when they are."""
+    n = len(doc.get("vertices") or [])
+    if n <= MAX_DRAWN_OPERATIONS:
+        return None
+    return (f"{n} operations are too many to draw legibly (drawn up to "
+            f"{MAX_DRAWN_OPERATIONS}); graph.json holds G and F")  # fmt: skip
+
+
+def drawn_arcs(doc: dict[str, Any], which: str) -> list[dict[str, Any]]:
+    """The arcs a drawing of G or F shows: for G, C and every disjunctive edge; for F, C,
+    the capacity arcs and every disjunctive edge oriented (the paper's picture; imr's F
+    keeps only each resource's next operation, which implies the rest)."""
+    if which == "G":
+        keys = ("conjunctive", "machine_disjunctive", "robot_disjunctive")
+        return [a for k in keys for a in doc.get(k) or []]
+    sparse = list(doc.get("schedule_graph") or [])
+    full = doc.get("schedule_graph_oriented")
+    if full is None:
+        return sparse
+    kept = [a for a in sparse if a.get("kind") in ("conjunctive", "capacity")]
+    return kept + list(full)
+
+
 def graph_layout(doc: dict[str, Any], dx: float = 92.0, dy: float = 78.0) -> GraphLayout:
     """Columns by position in the workpiece's own order (C without partner arcs)."""
     source, terminal = str(doc.get("source", "S")), str(doc.get("terminal", "T"))

@@ -4,8 +4,10 @@ plan, G and F, the Gantt chart and the paper's per-robot timeline."""
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
 from imr.report.htmlkit import esc, facts, missing, section, table
+from imr.report.layout import too_large_to_draw
 from imr.report.load import RunFiles
 from imr.report.outcome import first_error, span_words
 from imr.report.svg_cell import CellDrawing
@@ -129,6 +131,14 @@ def plan_section(files: RunFiles) -> str:
     return section("plan", "Instruction and plan", "\n".join(head))
 
 
+def _edges(g: dict[str, Any], kind: str) -> int:
+    """How many disjunctive edges of a kind G has, from its groups where they are given."""
+    groups = g.get(f"{kind}_groups")
+    if isinstance(groups, dict):
+        return sum(len(m) * (len(m) - 1) // 2 for m in groups.values() if isinstance(m, list))
+    return len(g.get(f"{kind}_disjunctive") or [])
+
+
 def graphs_section(files: RunFiles) -> str:
     g = files.graph
     if g is None:
@@ -139,14 +149,21 @@ def graphs_section(files: RunFiles) -> str:
         )
     counts = (
         f"|V| = {len(g.get('vertices') or [])}, |C| = {len(g.get('conjunctive') or [])}, "
-        f"|D_M| = {len(g.get('machine_disjunctive') or [])}, "
-        f"|D_R| = {len(g.get('robot_disjunctive') or [])}"
+        f"|D_M| = {_edges(g, 'machine')}, |D_R| = {_edges(g, 'robot')}"
     )
     if any(v.get("robot") is None for v in g.get("vertices") or []):
         counts += (
             ". The plan leaves robots to the solver (a flexible plan): a robot in brackets is "
             "the only one able to do the operation, and D_R appears once F fixes the robots"
         )
+    too_large = too_large_to_draw(g)
+    if too_large is not None:
+        kinds = [a.get("kind") for a in g.get("schedule_graph") or []]
+        f_line = f"F: {len(kinds)} arcs ({kinds.count('capacity')} capacity)"
+        if "schedule_graph" not in g:
+            f_line = "No schedule graph F: no schedule was found"
+        body = f'<p class="muted">{esc(counts)}. {esc(f_line)}. {esc(too_large)}.</p>'
+        return section("graphs", "Graphs G and F", body)
     svg_g, note_g = graph_svg(g, "G", files.allocation)
     parts = [
         "<h3>Disjunctive graph G</h3>",
@@ -160,7 +177,8 @@ def graphs_section(files: RunFiles) -> str:
         kinds = [a.get("kind") for a in g["schedule_graph"]]
         parts += [
             f'<p class="muted">{len(kinds)} arcs ({kinds.count("capacity")} capacity): '
-            f"every disjunctive edge oriented by the schedule. {esc(note_f)}</p>",
+            "each robot, machine and place followed to its next operation, which orients "
+            f"every disjunctive edge (all drawn). {esc(note_f)}</p>",
             legend(("conjunctive", "partner", "machine", "robot", "capacity")),
             f'<div class="figure">{svg_f}</div>',
         ]

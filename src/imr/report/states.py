@@ -9,10 +9,12 @@ moves its workpiece when it ends, each processing operation adds its state).
 from __future__ import annotations
 
 import re
+from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any
 
 from imr.report.load import RunFiles
+from imr.schedules import Slot
 from imr.vocabulary import RESULT_STATE, OperationType, ProcessState
 
 ROBOT = "robot:"
@@ -36,14 +38,12 @@ class StepState:
     events: list[str] = field(default_factory=list)  # what happened, in words
     reached: bool = True  # False where the program stopped before this step ended
     failed: bool = False  # the program failed in this step
+    changed: set[str] = field(default_factory=set)  # workpieces moved or processed in it
 
     def copy(self, step: int) -> StepState:
-        return StepState(
-            step,
-            dict(self.location),
-            {w: list(s) for w, s in self.states.items()},
-            dict(self.holding),
-        )
+        """The next state: the maps are copied flat (their lists are replaced, never
+        changed in place), so a step costs little even with a thousand workpieces."""
+        return StepState(step, dict(self.location), dict(self.states), dict(self.holding))
 
 
 def _machine(m: re.Match[str]) -> str:
@@ -57,19 +57,22 @@ def _apply(state: StepState, entry: dict[str, Any]) -> None:
         wp = m.group("wp")
         if wp in state.location:
             state.location[wp] = f"{ROBOT}{robot}"
+            state.changed.add(wp)
             if robot in state.holding:
                 state.holding[str(robot)] = wp
     elif skill == "control_device" and (m := _PLACE.match(detail)):
         wp = m.group("wp")
         if wp in state.location:
             state.location[wp] = _machine(m)
+            state.changed.add(wp)
             for r, held in state.holding.items():
                 if held == wp:
                     state.holding[r] = None
     elif skill in PROCESSING_SKILLS and (m := _DONE.match(detail)):
         wp = m.group("wp")
         if wp in state.states and m.group("state") not in state.states[wp]:
-            state.states[wp].append(m.group("state"))
+            state.states[wp] = [*state.states[wp], m.group("state")]
+            state.changed.add(wp)
 
 
 def _event(entry: dict[str, Any]) -> str:
@@ -92,7 +95,8 @@ _INTERESTING = frozenset({"control_device", *PROCESSING_SKILLS})
 
 
 def step_states(files: RunFiles) -> list[StepState]:
-    """One state per step boundary, from the start (step 0) to the last step."""
+    """One state per step boundary, from the start (step 0) to the last step; in a timed
+    run, one per instant where something happens (the rest would repeat the one before)."""
     if files.scene is None:
         return []
     slots = files.slots
@@ -103,25 +107,52 @@ def step_states(files: RunFiles) -> list[StepState]:
     horizon = max(files.makespan, last_traced)
     if fail_step is None and error and trace is not None:
         fail_step = max(last_traced, 1)
+    entries: dict[int, list[dict[str, Any]]] = defaultdict(list)
+    for e in trace or []:
+        entries[int(e.get("step", 0))].append(e)
+    starting: dict[int, list[str]] = defaultdict(list)
+    ending: dict[int, list[Slot]] = defaultdict(list)
+    for slot in slots:
+        starting[slot.start].append(slot.op)
+        ending[slot.end].append(slot)
+    order = {s.op: i for i, s in enumerate(slots)}
     current = _initial(files)
     out = [current]
     ops = files.operations
-    for k in range(1, horizon + 1):
+    running: set[str] = set()
+    previous = 0
+    for k in _instants(files, horizon, entries, fail_step):
         current = current.copy(k)
-        current.running = [s.op for s in slots if s.start <= k - 1 < s.end]
-        if trace is not None:
-            for entry in (e for e in trace if e.get("step") == k):
-                _apply(current, entry)
-                if entry.get("skill") in _INTERESTING:
-                    current.events.append(_event(entry))
-        else:
-            for slot in (s for s in slots if s.end == k):
-                _effect(current, ops.get(slot.op) or {})
+        for t in range(previous, k):  # running in step k: started by k - 1, ends after it
+            running |= set(starting.get(t, ()))
+            running -= {s.op for s in ending.get(t, ())}
+        current.running = sorted(running, key=lambda op: order[op])
+        for t in range(previous + 1, k + 1):
+            if trace is not None:
+                for entry in entries.get(t, ()):
+                    _apply(current, entry)
+                    if entry.get("skill") in _INTERESTING:
+                        current.events.append(_event(entry))
+            else:
+                for slot in ending.get(t, ()):
+                    _effect(current, ops.get(slot.op) or {})
         if isinstance(fail_step, int):
             current.failed = k == fail_step
             current.reached = k < fail_step
         out.append(current)
+        previous = k
     return out
+
+
+def _instants(
+    files: RunFiles, horizon: int, entries: dict[int, list[dict[str, Any]]], fail: object
+) -> list[int]:
+    """Every step of a unit-step run; in a timed run, the events, the traced instants,
+    the failure and the end."""
+    if not files.seconds:
+        return list(range(1, horizon + 1))
+    times = {*files.events, *entries, horizon} | ({fail} if isinstance(fail, int) else set())
+    return sorted(t for t in times if isinstance(t, int) and 1 <= t <= horizon)
 
 
 def _effect(state: StepState, op: dict[str, Any]) -> None:
@@ -130,6 +161,7 @@ def _effect(state: StepState, op: dict[str, Any]) -> None:
         return
     if kind == OperationType.TRANSPORT.value and op.get("machine_2"):
         state.location[wp] = str(op["machine_2"])
+        state.changed.add(wp)
         state.events.append(f"{op.get('id')}: {wp} to {op['machine_2']}")
         return
     try:
@@ -137,7 +169,8 @@ def _effect(state: StepState, op: dict[str, Any]) -> None:
     except (ValueError, KeyError):
         return
     if gained not in state.states[wp]:
-        state.states[wp].append(gained)
+        state.states[wp] = [*state.states[wp], gained]
+        state.changed.add(wp)
     state.events.append(f"{op.get('id')}: {wp} {gained}")
 
 

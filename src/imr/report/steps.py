@@ -12,27 +12,42 @@ from imr.report.program_view import program_html, tree_paths_html
 from imr.report.states import StepState, source_of
 from imr.report.svg_cell import CellDrawing
 
+#: The slider stops at most this many times; a longer run is sampled evenly (its first and
+#: last state and a failure always among them), so the report stays small.
+MAX_FRAMES = 400
+#: Above this many workpieces a frame's panel lists only those that changed or are being
+#: worked on (the first frame lists them all).
+PANEL_ROWS = 40
+
 
 def state_section(files: RunFiles, drawing: CellDrawing | None, states: list[StepState]) -> str:
     if drawing is None or not states:
         return section("state", "Step by step", missing("No scene.json: no states to show."))
     ops, allocation = files.operations, files.allocation
-    frames = []
-    shown = _at_events(files, states)
-    for n, s in enumerate(shown):
+    frames: list[dict[str, Any]] = []
+    shown = _sampled(_at_events(files, states))
+    moves = drawing.moves
+    index = {id(s): k for k, s in enumerate(states)}
+    previous = -1
+    error = first_error(files)
+    for n, (i, s) in enumerate(shown):
+        k = index[id(s)]
+        markers: dict[str, list[Any]] = {}
+        for j in range(previous + 1, k + 1):  # what moved since the frame before
+            markers.update(moves[j])
+        previous = k
         frames.append(
             {
                 "t": s.step,
+                "i": i,
                 "label": _time_label(s, n, len(shown) - 1)
                 if files.seconds
                 else _step_label(s, len(states) - 1),
-                "markers": {
-                    w: [round(x, 1), round(y, 1), drawing.fill(s, w)]
-                    for w, (x, y) in drawing.markers(s).items()
-                },
+                # the first frame places every disc, the others only those that moved
+                "markers": markers,
                 "hold": {slug(r): (f"holds {h}" if h else "") for r, h in s.holding.items()},
                 "lines": drawing.activity(s, ops, allocation),
-                "panel": _panel(s, ops, allocation, first_error(files) if s.failed else None),
+                "panel": _panel(s, ops, allocation, error if s.failed else None, n == 0),
             }
         )
     last = len(frames) - 1
@@ -61,14 +76,24 @@ def state_section(files: RunFiles, drawing: CellDrawing | None, states: list[Ste
     )
 
 
-def _at_events(files: RunFiles, states: list[StepState]) -> list[StepState]:
-    """The states the slider stops at: every step, or in seconds each event (an operation
-    starts or ends), and any later state the trace reaches (a failure past the plan)."""
+def _at_events(files: RunFiles, states: list[StepState]) -> list[tuple[int, StepState]]:
+    """The states the slider stops at, with their place in the run's timeline: every
+    step, or in seconds each event (an operation starts or ends), and any later state
+    the trace reaches (a failure past the plan)."""
     if not files.seconds:
-        return states
+        return list(enumerate(states))
     times = set(files.events) | {s.step for s in states if s.failed}
     times.add(states[-1].step)
-    return [s for s in states if s.step in times]
+    return list(enumerate(s for s in states if s.step in times))
+
+
+def _sampled(shown: list[tuple[int, StepState]]) -> list[tuple[int, StepState]]:
+    if len(shown) <= MAX_FRAMES:
+        return shown
+    every = len(shown) / (MAX_FRAMES - 1)
+    keep = {round(k * every) for k in range(MAX_FRAMES - 1)} | {len(shown) - 1}
+    keep |= {k for k, (_, s) in enumerate(shown) if s.failed}
+    return [shown[k] for k in sorted(keep) if k < len(shown)]
 
 
 def _time_label(s: StepState, n: int, last: int) -> str:
@@ -92,7 +117,11 @@ def _step_label(s: StepState, last: int) -> str:
 
 
 def _panel(
-    s: StepState, ops: dict[str, dict[str, Any]], allocation: dict[str, str], error: str | None
+    s: StepState,
+    ops: dict[str, dict[str, Any]],
+    allocation: dict[str, str],
+    error: str | None,
+    first: bool = True,
 ) -> str:
     def where(w: str) -> str:
         loc = s.location.get(w, "")
@@ -103,11 +132,18 @@ def _panel(
         f" {allocation.get(o, 'no robot')})"
         for o in s.running
     )
+    listed = list(s.states)
+    if len(listed) > PANEL_ROWS and not first:  # the others are as in the frame before
+        busy = {str(ops.get(o, {}).get("workpiece")) for o in s.running}
+        listed = [w for w in listed if w in s.changed or w in busy]
     wp_rows = "".join(
         f'<tr><td>{esc(w)}</td><td class="loc" data-wp="{esc(w)}">{esc(where(w))}</td>'
-        f'<td class="done" data-wp="{esc(w)}">{esc(", ".join(st) or "—")}</td></tr>'
-        for w, st in s.states.items()
+        f'<td class="done" data-wp="{esc(w)}">{esc(", ".join(s.states[w]) or "—")}</td></tr>'
+        for w in listed
     )
+    if len(listed) < len(s.states):
+        wp_rows += (f'<tr><td colspan="3" class="muted">{len(s.states) - len(listed)} other '
+                    "workpieces as before</td></tr>")  # fmt: skip
     robot_rows = "".join(
         f'<tr><td>{esc(r)}</td><td class="holds" data-robot="{esc(r)}">'
         f"{esc(h or 'nothing')}</td></tr>"

@@ -4,6 +4,8 @@ small discs on the machine they are on or beside the robot that holds them."""
 
 from __future__ import annotations
 
+import itertools
+from collections import Counter, defaultdict
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -44,13 +46,7 @@ class CellDrawing:
     @cached_property
     def box(self) -> dict[str, tuple[float, float]]:
         """Width and height of each machine's box: room for the most it ever holds."""
-        most = {m.id: max(len(m.workpieces), 1) for m in self.scene.machines}
-        for s in self.states:
-            for where in s.location.values():
-                if where in most:
-                    most[where] = max(
-                        most[where], sum(1 for v in s.location.values() if v == where)
-                    )
+        most = self.most
         return {
             m: (
                 max(104.0, min(most[m], PER_ROW) * self.gap + 24),
@@ -58,6 +54,26 @@ class CellDrawing:
             )
             for m in most
         }
+
+    @cached_property
+    def most(self) -> dict[str, int]:
+        """The most workpieces each machine holds at once, over all the states."""
+        most = {m.id: max(len(m.workpieces), 1) for m in self.scene.machines}
+        if self.states:  # counted once, then followed through each state's changes
+            now = Counter(self.states[0].location.values())
+            for m in most:
+                most[m] = max(most[m], now[m])
+            before = self.states[0].location
+            for s in self.states[1:]:
+                for wid in s.changed:
+                    old, new = before.get(wid, ""), s.location.get(wid, "")
+                    if old != new:
+                        now[old] -= 1
+                        now[new] += 1
+                        if new in most:
+                            most[new] = max(most[new], now[new])
+                before = s.location
+        return most
 
     @cached_property
     def gap(self) -> float:
@@ -68,8 +84,12 @@ class CellDrawing:
     def robot_colour(self, rid: str) -> str:
         return colour(ROBOT_COLOURS, [r.id for r in self.scene.robots].index(rid))
 
+    @cached_property
+    def _wp_index(self) -> dict[str, int]:
+        return {w.id: i for i, w in enumerate(self.scene.workpieces)}
+
     def wp_colour(self, wid: str) -> str:
-        return colour(WORKPIECE_COLOURS, [w.id for w in self.scene.workpieces].index(wid))
+        return colour(WORKPIECE_COLOURS, self._wp_index[wid])
 
     def machine_px(self, mid: str) -> XY:
         return self.frame.px(self.layout.machines[mid])
@@ -80,28 +100,81 @@ class CellDrawing:
     def markers(self, state: StepState) -> dict[str, XY]:
         """Where each workpiece's disc goes in this state."""
         out: dict[str, XY] = {}
-        order = [w.id for w in self.scene.workpieces]
         groups: dict[str, list[str]] = {}
-        for wid in order:
-            groups.setdefault(state.location.get(wid, ""), []).append(wid)
+        for w in self.scene.workpieces:
+            groups.setdefault(state.location.get(w.id, ""), []).append(w.id)
         for where, members in groups.items():
-            for i, wid in enumerate(members):
-                if where in self.layout.machines:
-                    x, y = self.machine_px(where)
-                    n = min(len(members), PER_ROW)
-                    out[wid] = (
-                        x - (n - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
-                        y + 6 + (i // PER_ROW) * ROW_GAP,
-                    )
-                elif where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
-                    x, y = self.robot_px(where[len(ROBOT) :])
-                    out[wid] = (x + 24 + i * self.gap, y - 18)
-                else:
-                    out[wid] = (14 + i * self.gap, 14.0)
+            out.update(zip(members, self._places(where, len(members)), strict=True))
         return out
 
+    @cached_property
+    def moves(self) -> list[dict[str, list[Any]]]:
+        """For each state, the discs it moves or fills: [x, y, fill] by workpiece (the
+        first state places them all). A workpiece keeps its place on a machine while it
+        stays there, taking the first free one when it arrives, so one part leaving a
+        full pallet moves one disc, not all the others."""
+        out: list[dict[str, list[Any]]] = []
+        place: dict[str, tuple[str, int]] = {}
+        taken: dict[str, set[int]] = defaultdict(set)
+        for k, s in enumerate(self.states):
+            wids = [w.id for w in self.scene.workpieces] if k == 0 else sorted(s.changed)
+            delta: dict[str, list[Any]] = {}
+            for wid in wids:
+                where = s.location.get(wid, "")
+                if wid in place and place[wid][0] != where:
+                    taken[place[wid][0]].discard(place[wid][1])
+                    del place[wid]
+                if wid not in place:
+                    slot = next(i for i in itertools.count() if i not in taken[where])
+                    taken[where].add(slot)
+                    place[wid] = (where, slot)
+                x, y = self._slot_xy(where, place[wid][1])
+                delta[wid] = [round(x, 1), round(y, 1), self.fill(s, wid)]
+            out.append(delta)
+        return out
+
+    def _slot_xy(self, where: str, i: int) -> XY:
+        if where in self.layout.machines:
+            x, y = self.machine_px(where)
+            n = min(self.most.get(where, 1), PER_ROW)
+            return (x - (n - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
+                    y + 6 + (i // PER_ROW) * ROW_GAP)  # fmt: skip
+        if where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
+            x, y = self.robot_px(where[len(ROBOT) :])
+            return (x + 24 + i * self.gap, y - 18)
+        return (14 + i * self.gap, 14.0)
+
+    @cached_property
+    def _placed(self) -> dict[tuple[str, int], tuple[XY, ...]]:
+        return {}  # (where, count) -> places: asked for again at every frame
+
+    def _places(self, where: str, count: int) -> tuple[XY, ...]:
+        key = (where, count)
+        if key not in self._placed:
+            self._placed[key] = self._compute_places(where, count)
+        return self._placed[key]
+
+    def _compute_places(self, where: str, count: int) -> tuple[XY, ...]:
+        """The disc positions of `count` workpieces at `where`, in the scene's order."""
+        if where in self.layout.machines:
+            x, y = self.machine_px(where)
+            n = min(count, PER_ROW)
+            return tuple(
+                (x - (n - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
+                 y + 6 + (i // PER_ROW) * ROW_GAP)
+                for i in range(count)
+            )  # fmt: skip
+        if where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
+            x, y = self.robot_px(where[len(ROBOT) :])
+            return tuple((x + 24 + i * self.gap, y - 18) for i in range(count))
+        return tuple((14 + i * self.gap, 14.0) for i in range(count))
+
     def fill(self, state: StepState, wid: str) -> str:
-        return self.wp_colour(wid) if state.states.get(wid) else "#ffffff"
+        return self._colours[wid] if state.states.get(wid) else "#ffffff"
+
+    @cached_property
+    def _colours(self) -> dict[str, str]:
+        return {w.id: self.wp_colour(w.id) for w in self.scene.workpieces}
 
     def svg(self, state: StepState | None, element_id: str) -> str:
         f = self.frame
@@ -118,6 +191,8 @@ class CellDrawing:
         parts += [self._robot(r.id) for r in self.scene.robots]
         if state is not None:
             at = self.markers(state)
+            if self.states and state is self.states[0]:  # where the slider's frames start
+                at = {w: (m[0], m[1]) for w, m in self.moves[0].items()}
             for w in self.scene.workpieces:
                 x, y = at[w.id]
                 parts.append(

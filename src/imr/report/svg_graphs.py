@@ -21,6 +21,7 @@ from imr.report.layout import (
     bend,
     colour,
     curve,
+    drawn_arcs,
     graph_layout,
     is_partner,
 )
@@ -103,14 +104,7 @@ def graph_svg(doc: dict[str, Any], which: str, allocation: dict[str, str]) -> tu
     """G (which="G") or F (which="F") as SVG, and a line saying what was left out."""
     layout = graph_layout(doc)
     prefix = f"arrow{which}"
-    if which == "F":
-        arcs: list[dict[str, Any]] = list(doc.get("schedule_graph") or [])
-    else:
-        arcs = [
-            *(doc.get("conjunctive") or []),
-            *(doc.get("machine_disjunctive") or []),
-            *(doc.get("robot_disjunctive") or []),
-        ]
+    arcs = drawn_arcs(doc, which)
     note = ""
     solid = [a for a in arcs if a.get("kind") == "conjunctive"]
     dotted = [a for a in arcs if a.get("kind") != "conjunctive"]

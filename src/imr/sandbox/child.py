@@ -34,7 +34,7 @@ def main() -> None:
 
     scene = Scene.model_validate(job["scene"])
     ops = [OpRun(**{**o, "after": tuple(o["after"])}) for o in job["operations"]]
-    violations = check_program(job["program"], SKILLS)
+    violations = check_program(job["program"], SKILLS, len(job.get("operations") or ()))
     sys.setrecursionlimit(job["limits"]["recursion"])
     _limit(job["limits"]["cpu_seconds"], job["limits"]["memory_mb"])
     if violations:

@@ -26,6 +26,18 @@ class Limits:
     recursion: int = 400
     output_chars: int = 20_000
 
+    @classmethod
+    def for_plan(cls, operations: int) -> Limits:
+        """The default limits, grown with the plan: a cell of thousands of operations
+        runs thousands of function calls, each a few milliseconds of simulation. They
+        stay limits: a program that loops is still stopped, only later."""
+        extra = max(operations - 300, 0)
+        return cls(
+            cpu_seconds=5 + extra // 100,
+            memory_mb=768 + extra // 4,
+            wall_seconds=20.0 + extra / 50,
+        )
+
 
 def _failure(kind: str, message: str) -> dict[str, Any]:
     return {"executable": False, "error": {"kind": kind, "message": message}}

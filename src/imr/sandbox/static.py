@@ -54,6 +54,17 @@ class Violation:
 
 
 MAX_PROGRAM_CHARS = 200_000
+#: Characters a program may add per operation of its plan beyond MAX_PROGRAM_CHARS: a
+#: wrapper and a call take about 280 (a compact program about 80), so a long plan gets a
+#: program in proportion, and a runaway one is still refused.
+PER_OPERATION_CHARS = 400
+
+
+def max_program_chars(operations: int = 0) -> int:
+    """The longest program that may run for a plan of `operations` operations."""
+    return MAX_PROGRAM_CHARS + PER_OPERATION_CHARS * max(operations, 0)
+
+
 _PARSE_LOCK = threading.Lock()
 
 
@@ -126,10 +137,18 @@ _FORBIDDEN = frozenset(
 )  # fmt: skip
 
 
-def check_program(source: str, skills: Iterable[str]) -> list[Violation]:
-    """Every violation of the allow-list, in line order; empty means the program may run."""
-    if len(source) > MAX_PROGRAM_CHARS:
-        return [Violation(1, f"the program is longer than {MAX_PROGRAM_CHARS} characters")]
+def check_program(source: str, skills: Iterable[str], operations: int = 0) -> list[Violation]:
+    """Every violation of the allow-list, in line order; empty means the program may run.
+    `operations`: how many operations the plan has, which sets the length limit."""
+    limit = max_program_chars(operations)
+    if len(source) > limit:
+        return [
+            Violation(
+                1,
+                f"the program is longer than {limit} characters (the limit for a plan of "
+                f"{operations} operations)",
+            )
+        ]
     try:
         tree = parse_source(source)
     except SyntaxError as exc:

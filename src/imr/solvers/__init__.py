@@ -14,13 +14,21 @@ from imr.checker import check_schedule
 from imr.errors import ScheduleCheckError, UnknownNameError
 from imr.graph.model import DisjunctiveGraph
 from imr.solvers.base import Solver, SolveResult, SolverOptions, SolveStatus
-from imr.solvers.cpsat import CpSatSolver
 from imr.solvers.dispatch import BestRuleSolver, DispatchSolver, Rule
 from imr.solvers.fifo import FifoSolver
 
+
+def _cpsat() -> Solver:
+    """CP-SAT, imported when first asked for: OR-Tools (with numpy and pandas) takes a
+    good part of a second to load, which a FIFO run never needs."""
+    from imr.solvers.cpsat import CpSatSolver
+
+    return CpSatSolver()
+
+
 SOLVERS: dict[str, Callable[[], Solver]] = {
     "fifo": FifoSolver,
-    "cpsat": CpSatSolver,
+    "cpsat": _cpsat,
     "mwkr": lambda: DispatchSolver(Rule.MWKR),
     "mopnr": lambda: DispatchSolver(Rule.MOPNR),
     "spt": lambda: DispatchSolver(Rule.SPT),

@@ -10,10 +10,12 @@ they share this loop and stay deterministic.
 from __future__ import annotations
 
 import bisect
+import heapq
 import time
 from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from imr.graph.model import DisjunctiveGraph, Node
 from imr.schedules import Schedule, Slot
@@ -112,7 +114,15 @@ class Outcome:
 
 
 def list_schedule(graph: DisjunctiveGraph, priority: Priority, balance: bool = False) -> Outcome:
-    """Schedule every operation of `graph` greedily, in `priority` order at each event."""
+    """Schedule every operation of `graph` greedily, in `priority` order at each event.
+
+    Whether an operation can start at t depends only on what it needs (its robot or
+    candidates, its machine, zones and destination), and starting operations only makes
+    resources busier within one event. So the ready operations are kept in groups of the
+    same needs, each in priority order: at each event the groups are tried head first, in
+    the order of their heads, and a group whose head cannot start is passed over whole.
+    That starts exactly what trying every ready operation in priority order would, at a
+    cost that grows with the number of groups, not with the thousand parts waiting."""
     state = State(graph, balance)
     preds = graph.predecessors
     waiting = {n.id: len(preds[n.id]) for n in graph.nodes}
@@ -121,26 +131,47 @@ def list_schedule(graph: DisjunctiveGraph, priority: Priority, balance: bool = F
         for p in ps:
             successors[p].append(oid)
     by_id = graph.by_id
-    queue = [(priority(n, 0), n.id) for n in graph.nodes if waiting[n.id] == 0]
+    needs = {n.id: _needs(graph, n) for n in graph.nodes}
+    groups: dict[tuple[object, ...], list[tuple[Any, str]]] = defaultdict(list)
+
+    def ready(node: Node, t: int) -> None:
+        heapq.heappush(groups[needs[node.id]], (priority(node, t), node.id))
+
+    for n in graph.nodes:
+        if waiting[n.id] == 0:
+            ready(n, 0)
     ending: dict[int, list[str]] = defaultdict(list)
     t = 0
     while len(state.slots) < len(graph.nodes):
-        queue.sort()
-        for entry in list(queue):
-            if state.try_start(by_id[entry[1]], t):
-                queue.remove(entry)
-                ending[state.slots[entry[1]].end].append(entry[1])
+        heads = [(g[0], k) for k, g in groups.items() if g]
+        heapq.heapify(heads)
+        while heads:
+            entry, key = heapq.heappop(heads)
+            if not state.try_start(by_id[entry[1]], t):
+                continue  # nothing with these needs starts now
+            group = groups[key]
+            heapq.heappop(group)
+            ending[state.slots[entry[1]].end].append(entry[1])
+            if group:
+                heapq.heappush(heads, (group[0], key))
         future = [e for e in ending if e > t]
         if not future:
-            stuck = ", ".join(e[1] for e in sorted(queue)) or "none"
+            queued = sorted(e for g in groups.values() for e in g)
+            stuck = ", ".join(e[1] for e in queued) or "none"
             return Outcome(None, f"stuck at step {t}: no resource will free up for {stuck}")
         t = min(future)
         for done in ending.pop(t):
             for succ in successors[done]:
                 waiting[succ] -= 1
                 if waiting[succ] == 0:
-                    queue.append((priority(by_id[succ], t), succ))
+                    ready(by_id[succ], t)
     return Outcome(Schedule.of(state.slots))
+
+
+def _needs(graph: DisjunctiveGraph, node: Node) -> tuple[object, ...]:
+    """What decides whether `node` can start at a given moment (see `list_schedule`)."""
+    return (node.robot, node.candidates, node.processing_machine, graph.zones_of(node),
+            node.machine_2)  # fmt: skip
 
 
 def as_result(

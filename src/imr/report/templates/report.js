@@ -12,18 +12,31 @@
   var cursor = document.getElementById("gantt-cursor");
   var NS = "http://www.w3.org/2000/svg";
 
+  var discs = {};
+  var all = svg ? svg.querySelectorAll("g.wp") : [];
+  for (var d = 0; d < all.length; d++) { discs[all[d].getAttribute("data-wp")] = all[d]; }
+  var placed = -1;  // the frame whose disc positions are drawn
+
+  // Each frame after the first lists only the discs that moved since the frame before.
+  function place(k) {
+    var from = (k < placed || placed < 0) ? 0 : placed + 1;
+    for (var j = from; j <= k; j++) {
+      var ms = frames[j].markers;
+      for (var w in ms) {
+        if (!Object.prototype.hasOwnProperty.call(ms, w) || !discs[w]) { continue; }
+        discs[w].setAttribute("transform", "translate(" + ms[w][0] + "," + ms[w][1] + ")");
+        discs[w].querySelector("circle").setAttribute("fill", ms[w][2]);
+      }
+    }
+    placed = k;
+  }
+
   function show(k) {
     var f = frames[k];
     if (!f) { return; }
     label.textContent = f.label;
     panel.innerHTML = f.panel;
-    var discs = svg.querySelectorAll("g.wp");
-    for (var i = 0; i < discs.length; i++) {
-      var m = f.markers[discs[i].getAttribute("data-wp")];
-      if (!m) { continue; }
-      discs[i].setAttribute("transform", "translate(" + m[0] + "," + m[1] + ")");
-      discs[i].querySelector("circle").setAttribute("fill", m[2]);
-    }
+    place(k);
     var holds = svg.querySelectorAll("text.r-hold");
     for (var j = 0; j < holds.length; j++) {
       holds[j].textContent = f.hold[holds[j].getAttribute("data-key")] || "";
@@ -40,7 +53,7 @@
     });
     var cells = document.querySelectorAll("table.timeline td[data-step]");
     for (var c = 0; c < cells.length; c++) {
-      cells[c].classList.toggle("now", cells[c].getAttribute("data-step") === String(k));
+      cells[c].classList.toggle("now", cells[c].getAttribute("data-step") === String(f.i !== undefined ? f.i : k));
     }
     if (cursor) {
       var t = (f.t !== undefined) ? f.t : k;  // a timed run: the frame's time in seconds
