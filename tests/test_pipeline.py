@@ -64,7 +64,7 @@ def test_a_run_with_the_imr_planner_reaches_every_goal(llm_server: ScriptedLLM) 
 def test_the_cli_writes_files_that_load_back(llm_server: ScriptedLLM, tmp_path: Path) -> None:
     llm_server.add(ANSWER)
     out = tmp_path / "run"
-    result = invoke(*imr_run(llm_server), "--solver", "cpsat", "--out", str(out))
+    result = invoke(*imr_run(llm_server), "--solver", "cpsat", "--out", str(out), "--png")
     assert result.exit_code == 0, result.stderr
     assert "goal reached: 6/6" in result.stdout and "Wait O" in result.stdout
     assert "LLM: 1 calls" in result.stdout

@@ -77,7 +77,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """Run directories: a successful run, a program error, and a planning error."""
     root = tmp_path_factory.mktemp("runs")
     good = polishing_run()
-    write_run(good, root / "good")
+    write_run(good, root / "good", figures=True)
     bad = polishing_run()
     assert bad.f is not None and bad.program is not None
     bad.program = break_last_unload(bad.program)
@@ -211,7 +211,7 @@ def test_the_polishing_report_shows_the_papers_schedule_and_timeline(
     assert "No LLM calls" in page.inner_text("#outcome")
     assert_not_blank(page)
     opened.check_offline_and_clean()
-    for name in (*FIGURES, "gantt.png"):
+    for name in FIGURES:
         assert (runs["good"] / name).read_bytes()[:4] == b"\x89PNG", name
 
 
@@ -344,7 +344,7 @@ def test_imr_run_writes_the_report_and_imr_report_rebuilds_it(
     assert "<script src" not in report and '<link rel="stylesheet"' not in report
     assert "http://" not in report.replace("http://www.w3.org/2000/svg", "")
     (out / "report.html").unlink()
-    (out / "cell.png").unlink()
+    assert not (out / "cell.png").exists()  # the run draws no PNG unless asked (--png)
     again = CliRunner().invoke(app, ["report", str(out)])
     assert again.exit_code == 0, again.stderr
     assert (out / "report.html").read_text() == report and (out / "cell.png").exists()

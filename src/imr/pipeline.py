@@ -21,6 +21,7 @@ from imr.plan.models import Allocation, TaskPlan
 from imr.planners import PlanResult, get_planner
 from imr.process_tree import ProcessTree
 from imr.programs.generators import GenerationInputs, generate
+from imr.sandbox import Warm
 from imr.scene.models import Scene
 from imr.simulator.faults import FaultPlan
 from imr.solvers import SolveResult, SolverOptions, SolveStatus, solve
@@ -216,8 +217,10 @@ def run(
     """Run every stage. A stage that fails leaves its error in `result.error` (and the
     stages before it their results), so that what was done can still be written out."""
     result = RunResult(scene, instruction, options or RunOptions())
-    with suppress(ImrError):  # recorded in result.error by _stage
-        _run_stages(result, progress)
+    # The sandbox process starts now and loads its modules on the other core while the
+    # run plans and schedules; a run that stops early closes it unused.
+    with Warm() as warm, suppress(ImrError):  # errors are recorded in result.error
+        _run_stages(result, progress, warm)
     return result
 
 
@@ -264,7 +267,7 @@ def _schedule(graph: DisjunctiveGraph, opts: RunOptions) -> tuple[SolveResult, s
     return exact, f"{opts.solver} got stuck ({solved.message}); CP-SAT found this schedule"
 
 
-def _run_stages(result: RunResult, progress: Progress | None) -> None:
+def _run_stages(result: RunResult, progress: Progress | None, warm: Warm | None = None) -> None:
     scene, instruction, opts = result.scene, result.instruction, result.options
     with _stage(result, "plan", progress):
         if opts.goals is not None:
@@ -294,7 +297,7 @@ def _run_stages(result: RunResult, progress: Progress | None) -> None:
     with _stage(result, "execute", progress):
         _check_faults_name_operations(opts.faults, result.planned.plan)
         result.execution = execute(
-            scene, result.f, result.program, None, opts.faults, opts.on_fault, opts.start
+            scene, result.f, result.program, None, opts.faults, opts.on_fault, opts.start, warm
         )
         if opts.faults is not None and opts.faults.at and result.execution.stop is None:
             asked = ", ".join(str(f) for f in opts.faults.at)

@@ -174,6 +174,14 @@ def run_command(
     out_dir: Annotated[
         Path | None, typer.Option("--out", help="Write the run's files here.")
     ] = None,
+    png: Annotated[
+        bool,
+        typer.Option(
+            "--png",
+            help="With --out, also draw the figures as PNG (gantt.png, cell.png, graph_G.png, "
+            "graph_F.png; report.html has them all as SVG). Adds about a second.",
+        ),
+    ] = False,
     model: ModelOpt = None,
     base_url: BaseUrlOpt = None,
     cache: CacheOpt = None,
@@ -232,7 +240,7 @@ def run_command(
     if out_dir is not None:
         from imr.report.run_files import write_run
 
-        written = write_run(result, out_dir)
+        written = write_run(result, out_dir, figures=png)
         out.print(f"wrote {len(written)} files to {out_dir}")
     if result.stop is not None:
         print_stop(result.stop, len(result.graph.nodes) if result.graph else 0, out_dir)

@@ -22,7 +22,7 @@ from imr.execution.result import (
     TraceEntry,
 )
 from imr.graph.schedule_graph import ScheduleGraph
-from imr.sandbox import Limits, check_program, run_job
+from imr.sandbox import Limits, Warm, check_program, run_job
 from imr.scene.models import Scene
 from imr.simulator.faults import FaultPlan
 from imr.skills import SKILLS
@@ -59,13 +59,15 @@ def execute(
     faults: FaultPlan | None = None,
     on_fault: str = "continue",
     start: dict[str, Any] | None = None,
+    warm: Warm | None = None,
 ) -> ExecutionResult:
     """Run `program` for the operations of F in `scene`; never raises for program faults.
 
     `faults`: skill calls to fail on purpose; `on_fault`: after a fault, let operations
     that do not depend on it run on ("continue") or start nothing more ("stop"); `start`:
-    the recorded state to start from and the parts to put down first (a resume). F may be
-    None when nothing is left to run but the put-downs."""
+    the recorded state to start from and the parts to put down first (a resume); `warm`:
+    a sandbox process started ahead (`imr.sandbox.Warm`). F may be None when nothing is
+    left to run but the put-downs."""
     began = time.perf_counter()
     operations = 0 if f is None else len(f.graph.nodes)
     violations = check_program(program, SKILLS, operations)
@@ -84,7 +86,7 @@ def execute(
         job |= {"faults": faults.to_json(), "on_fault": on_fault}
     if start:
         job["start"] = start
-    raw = run_job(job, limits or Limits.for_plan(operations))
+    raw = run_job(job, limits or Limits.for_plan(operations), warm)
     try:
         result = ExecutionResult.model_validate(raw)
     except ValidationError as exc:

@@ -1,10 +1,12 @@
-"""The report's drawings as PNG files for papers and slides: cell.png, graph_G.png and
-graph_F.png (gantt.png comes with the run's files). Same layouts as the inline SVG;
+"""The report's drawings as PNG files for papers and slides: gantt.png, cell.png,
+graph_G.png and graph_F.png (written by `imr report DIR` and `imr run --png`; the HTML
+report has them all as SVG). Same layouts as the inline SVG;
 matplotlib's object API only (no pyplot state), so figures can be drawn from any thread."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +17,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyBboxPatch, Polygon
 
 from imr.files import write_with
+from imr.report.gantt import write_gantt
 from imr.report.layout import (
     ARC_COLOURS,
     NODE_FILL,
@@ -162,6 +165,11 @@ def _head(control: XY, tip: XY, size: float = 8.0) -> list[XY]:
 
 def write_figures(files: RunFiles, drawing: CellDrawing | None, out: Path) -> list[Path]:
     written = []
+    f = files.schedule_graph()
+    if f is not None:
+        unit = "s" if files.seconds else "step"
+        graph = replace(f.graph, name=str(files.summary.get("scene") or ""), time_unit=unit)
+        written.append(write_gantt(graph, f.schedule, out / "gantt.png"))
     if drawing is not None:
         written.append(cell_png(drawing, out / "cell.png"))
     drawable = files.graph is not None and too_large_to_draw(files.graph) is None

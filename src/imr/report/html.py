@@ -2,7 +2,8 @@
 only (so `imr report DIR` rebuilds it), with the cell, the plan, G and F, the schedule and
 the per-robot timeline, a step slider over the cell's state, the highlighted program
 linked to its process-tree paths, and the outcome. Sections without data say why.
-Also writes the figures as PNG files (cell.png, graph_G.png, graph_F.png)."""
+With `figures`, also writes them as PNG files (gantt.png, cell.png, graph_G.png,
+graph_F.png)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,6 @@ from pathlib import Path
 
 from imr.files import write_text
 from imr.report.faults import fault_section, has_fault_section
-from imr.report.figures import write_figures
 from imr.report.htmlkit import page
 from imr.report.load import read_run
 from imr.report.outcome import banner, outcome_section
@@ -25,7 +25,7 @@ from imr.report.states import step_states
 from imr.report.steps import program_section, state_section
 from imr.report.svg_cell import CellDrawing
 
-FIGURES = ("cell.png", "graph_G.png", "graph_F.png")
+FIGURES = ("gantt.png", "cell.png", "graph_G.png", "graph_F.png")
 SECTIONS = (
     ("outcome", "Outcome"),
     ("cell", "Cell"),
@@ -60,6 +60,8 @@ def build_report(run_dir: Path, figures: bool = True) -> Path:
         program_section(files),
     ]
     if figures:
+        from imr.report.figures import write_figures  # matplotlib: only for the PNG files
+
         write_figures(files, drawing, run_dir)
     title = f"imr run report: {files.summary.get('scene') or run_dir.name}"
     path = run_dir / "report.html"

@@ -1,9 +1,9 @@
 """The files a run leaves behind, each loadable on its own: goals.json (what the planner
 understood; `imr run --goals` takes it back), plan.json (with the robots the
 schedule used), graph.json and graph.dot (G), schedule.json, schedule_graph.dot (F),
-gantt.png, program.py, tree.json (the process tree the program was generated with),
-trace.json, status.json and summary.json; then report.html (`imr.report.html`) and the
-report's PNG figures, built from those files."""
+program.py, tree.json (the process tree the program was generated with), trace.json,
+status.json and summary.json; then report.html (`imr.report.html`) and, when asked, the
+PNG figures (gantt.png and the others), built from those files."""
 
 from __future__ import annotations
 
@@ -17,7 +17,6 @@ from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot,
 from imr.pipeline import RunResult
 from imr.plan.models import TaskPlan
 from imr.process_tree import default_tree
-from imr.report.gantt import write_gantt
 from imr.report.html import FIGURES, build_report
 
 
@@ -64,8 +63,11 @@ def mark_incomplete(out: Path, when: str) -> None:
     )
 
 
-def write_run(result: RunResult, out: Path) -> list[Path]:
-    """Write what the run produced (as far as it got) and return the paths."""
+def write_run(result: RunResult, out: Path, figures: bool = False) -> list[Path]:
+    """Write what the run produced (as far as it got) and return the paths. `figures`:
+    also the PNG figures (gantt.png and those of `imr.report.figures`); they need
+    matplotlib, whose import alone takes longer than a small run, and report.html has
+    them all as SVG."""
     out = folder(out)
     mark_incomplete(out, "the run's files were being written")
     written = [_dump(out / "summary.json", result.summary())]
@@ -88,7 +90,6 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
         written.append(_dump(out / "schedule.json", schedule))
         write_text(out / "schedule_graph.dot", schedule_graph_to_dot(result.f))
         written.append(out / "schedule_graph.dot")
-        written.append(write_gantt(result.f.graph, result.f.schedule, out / "gantt.png"))
     if result.program is not None:
         write_text(out / "program.py", result.program)
         written.append(out / "program.py")
@@ -103,9 +104,9 @@ def write_run(result: RunResult, out: Path) -> list[Path]:
         written.append(_dump(out / "status.json", status))
         if result.execution.stop is not None:  # what `imr resume` starts from
             written.append(_dump(out / "fault.json", execution["stop"]))
-    written.append(build_report(out))
+    written.append(build_report(out, figures=figures))
     (out / INCOMPLETE).unlink(missing_ok=True)  # the last file is written: the run is whole
-    return written + [p for p in map(out.joinpath, FIGURES) if p.exists()]
+    return written + [p for p in map(out.joinpath, FIGURES) if figures and p.exists()]
 
 
 def _graph_dot(result: RunResult) -> str:

@@ -23,14 +23,16 @@ def _limit(cpu_seconds: int, memory_mb: int) -> None:
 
 
 def main() -> None:
-    job: dict[str, Any] = json.load(sys.stdin)
-    out = sys.stdout
-    sys.stdout = sys.stderr  # nothing but the result may reach the parent's stdout
-
+    # imr's own modules load first, before any job arrives: a process started ahead
+    # (`imr.sandbox.runner.Warm`) has them ready when the program comes.
     from imr.execution.engine import OpRun, run_program
     from imr.sandbox.static import check_program
     from imr.scene.models import Scene
     from imr.skills import SKILLS
+
+    job: dict[str, Any] = json.load(sys.stdin)
+    out = sys.stdout
+    sys.stdout = sys.stderr  # nothing but the result may reach the parent's stdout
 
     scene = Scene.model_validate(job["scene"])
     ops = [OpRun(**{**o, "after": tuple(o["after"])}) for o in job["operations"]]

@@ -52,29 +52,74 @@ def _explain_exit(code: int, stderr: str, limits: Limits) -> dict[str, Any]:
     return _failure("sandbox", f"the sandbox process failed: {last[0][:300]}")
 
 
-def run_job(job: dict[str, Any], limits: Limits) -> dict[str, Any]:
-    """Send `job` to a fresh sandbox process; always returns a result dict."""
+_COMMAND = [sys.executable, "-I", "-m", "imr.sandbox.child"]
+_ENV = {"PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "0"}
+
+
+class Warm:
+    """A sandbox process started ahead of its job, so that its start-up (a Python and
+    imr's modules) overlaps the work before it; the program's limits still apply from
+    the moment the job arrives, since the process sets them itself after reading it.
+    Used once; `close` stops it if no job came."""
+
+    def __init__(self) -> None:
+        self._dir = tempfile.TemporaryDirectory(prefix="imr-sandbox-")
+        self.proc: subprocess.Popen[str] | None = subprocess.Popen(
+            _COMMAND, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+            text=True, cwd=self._dir.name, env=_ENV,
+        )  # fmt: skip
+
+    def take(self) -> subprocess.Popen[str] | None:
+        proc, self.proc = self.proc, None
+        return proc
+
+    def close(self) -> None:
+        proc = self.take()
+        if proc is not None:
+            proc.kill()
+            proc.communicate()
+        self._dir.cleanup()
+
+    def __enter__(self) -> Warm:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.close()
+
+
+def run_job(job: dict[str, Any], limits: Limits, warm: Warm | None = None) -> dict[str, Any]:
+    """Send `job` to a sandbox process (`warm`'s, when given and unused, else a fresh
+    one); always returns a result dict."""
     try:
         payload = json.dumps({**job, "limits": asdict(limits)})
     except (TypeError, ValueError) as exc:
         return _failure("sandbox", f"the job cannot be sent to the sandbox: {exc}")
+    proc = warm.take() if warm is not None else None
+    if proc is not None:
+        return _talk(proc, payload, limits)
     with tempfile.TemporaryDirectory(prefix="imr-sandbox-") as cwd:
-        try:
-            proc = subprocess.run(
-                [sys.executable, "-I", "-m", "imr.sandbox.child"],
-                input=payload,
-                capture_output=True,
-                text=True,
-                timeout=limits.wall_seconds,
-                cwd=cwd,
-                env={"PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "0"},
-            )
-        except subprocess.TimeoutExpired:
-            return _failure("limit", f"wall-clock timeout of {limits.wall_seconds:g} s exceeded")
-    if proc.returncode != 0:
-        return _explain_exit(proc.returncode, proc.stderr, limits)
+        fresh = subprocess.Popen(
+            _COMMAND, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+            text=True, cwd=cwd, env=_ENV,
+        )  # fmt: skip
+        return _talk(fresh, payload, limits)
+
+
+def _talk(proc: subprocess.Popen[str], payload: str, limits: Limits) -> dict[str, Any]:
     try:
-        result = json.loads(proc.stdout)
+        stdout, stderr = proc.communicate(payload, timeout=limits.wall_seconds)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        return _failure("limit", f"wall-clock timeout of {limits.wall_seconds:g} s exceeded")
+    except BaseException:  # Ctrl-C, say: the sandbox never outlives its caller
+        proc.kill()
+        proc.communicate()
+        raise
+    if proc.returncode != 0:
+        return _explain_exit(proc.returncode, stderr, limits)
+    try:
+        result = json.loads(stdout)
     except json.JSONDecodeError:
         return _failure("sandbox", "the sandbox process returned no readable result")
     return result if isinstance(result, dict) else _failure("sandbox", "malformed result")
