@@ -179,9 +179,12 @@ def _verify(scene: Scene, spec: GoalSpec, plan: TaskPlan) -> None:
     wrong = [str(p) for p in check_plan(scene, plan, flexible=True)]
     facts = set(plan_effects(scene, plan))
     ops = plan.operations_by_id
+    chains: dict[str, list[str]] = {}
+    for q in plan.precedence:
+        chains.setdefault(q.workpiece, []).extend(q.operations)
     for goal in spec.goals:
         wp = scene.workpieces_by_id[goal.workpiece]
-        mine = [ops[o] for q in plan.precedence if q.workpiece == wp.id for o in q.operations]
+        mine = [ops[o] for o in chains.get(wp.id, ())]
         for p in goal.processes:
             done = (
                 RESULT_STATE[p.type] in wp.states or f"{wp.id} is {RESULT_STATE[p.type]}" in facts

@@ -14,13 +14,13 @@ def related(scene: Scene, wp: str) -> set[str]:
     """Its base, its parts, and the other parts of its base."""
     base = scene.workpieces_by_id[wp].assemble_onto
     family = {wp} if base is None else {wp, base}
-    out = {w.id for w in scene.workpieces if w.assemble_onto in family}
+    out = {p for f in family for p in scene.parts_onto.get(f, ())}
     return (out | family) - {wp}
 
 
 def base_and_parts(scene: Scene, wp: str) -> set[str]:
     """What `wp` is joined with: its base and its parts."""
-    out = {w.id for w in scene.workpieces if w.assemble_onto == wp}
+    out = set(scene.parts_onto.get(wp, ()))
     base = scene.workpieces_by_id[wp].assemble_onto
     return out | ({base} if base else set())
 
@@ -46,7 +46,7 @@ def joined(scene: Scene, intent: Intent, notes: list[str]) -> list[str]:
     out: list[str] = []
     for wp in chosen:
         base = wps[wp].assemble_onto
-        parts = [w.id for w in scene.workpieces if w.assemble_onto == wp]
+        parts = list(scene.parts_onto.get(wp, ()))
         named = [p for p in parts if p in chosen or p in intent.partners]
         if base is not None:
             if intent.partners and base not in intent.partners:

@@ -203,6 +203,15 @@ class Scene(Strict):
         return {w.id: w for w in self.workpieces}
 
     @cached_property
+    def parts_onto(self) -> dict[str, list[str]]:
+        """Workpiece id -> the workpieces assembled or welded onto it, in scene order."""
+        out: dict[str, list[str]] = {}
+        for w in self.workpieces:
+            if w.assemble_onto is not None:
+                out.setdefault(w.assemble_onto, []).append(w.id)
+        return out
+
+    @cached_property
     def initial_location(self) -> dict[str, str]:
         """Workpiece id -> id of the machine it starts on."""
         where = {w.id: w.location for w in self.workpieces if w.location is not None}
