@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -37,9 +38,14 @@ COMMANDS: dict[str, list[str]] = {
 }
 
 
+#: As a user's shell has it: Python caches compiled modules (a sandbox that sets
+#: PYTHONDONTWRITEBYTECODE would time compiling every changed module on every start).
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _time(argv: list[str]) -> float:
     start = time.perf_counter()
-    subprocess.run(argv, check=True, capture_output=True)
+    subprocess.run(argv, check=True, capture_output=True, env=ENV)
     return time.perf_counter() - start
 
 
@@ -50,6 +56,8 @@ def main() -> None:
     args = parser.parse_args()
     meta = machine_info()
     times: dict[str, list[float]] = {name: [] for name in COMMANDS}
+    for argv in COMMANDS.values():  # a warm-up: the compiled modules get cached
+        _time(argv)
     for _ in range(args.runs):
         for name, argv in COMMANDS.items():
             times[name].append(_time(argv))

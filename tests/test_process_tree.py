@@ -14,6 +14,7 @@ from imr.cli import app
 from imr.errors import BranchError, TreeError
 from imr.process_tree import (
     Context,
+    check_tree,
     choose_branch,
     default_tree,
     default_tree_path,
@@ -40,6 +41,7 @@ def problems(data: dict[str, Any]) -> list[str]:
 
 def test_the_bundled_tree_validates_and_covers_every_variant() -> None:
     tree = default_tree()
+    assert check_tree(tree) == []  # default_tree() trusts the bundled file: checked here
     # (2 cameras + taught points) x 2 grippers, and x 2 tools for assembly
     assert len(list(paths(tree, "transport"))) == 6
     assert len(list(paths(tree, "assemble"))) == 6

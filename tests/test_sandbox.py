@@ -29,7 +29,7 @@ from typing import Any
 
 import pytest
 
-import imr.execution
+import imr.execution.host
 from imr.examples import example_file
 from imr.execution import ErrorKind, ExecutionResult, Limits, execute
 from imr.graph import build_graph
@@ -247,7 +247,7 @@ def _no_spawn(job: dict[str, Any], limits: Limits) -> dict[str, Any]:
 def test_a_statically_rejected_program_never_starts_a_process(
     case: dict[str, Any], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(imr.execution, "run_job", _no_spawn)
+    monkeypatch.setattr(imr.execution.host, "run_job", _no_spawn)
     scene, f = _cell()
     result = execute(scene, f, _source(case), FAST)
     assert result.error is not None

@@ -21,7 +21,7 @@ from imr.plan.models import Allocation, TaskPlan
 from imr.planners import PlanResult, get_planner
 from imr.process_tree import ProcessTree
 from imr.programs.generators import GenerationInputs, generate
-from imr.sandbox import Warm
+from imr.sandbox import Warm, spare
 from imr.scene.models import Scene
 from imr.simulator.faults import FaultPlan
 from imr.solvers import SolveResult, SolverOptions, SolveStatus, solve
@@ -219,7 +219,7 @@ def run(
     result = RunResult(scene, instruction, options or RunOptions())
     # The sandbox process starts now and loads its modules on the other core while the
     # run plans and schedules; a run that stops early closes it unused.
-    with Warm() as warm, suppress(ImrError):  # errors are recorded in result.error
+    with spare() as warm, suppress(ImrError):  # errors are recorded in result.error
         _run_stages(result, progress, warm)
     return result
 

@@ -166,6 +166,10 @@ def main() -> None:
         sys.stdout.write(index_text())
         raise SystemExit(0 if args else 2)  # as click does: no command is a usage error
     try:
+        if args[0] == "run" and "--help" not in args:  # its sandbox loads while imr does
+            from imr.sandbox import prestart
+
+            prestart()
         entry = COMMANDS.get(args[0])
         load_commands(entry.modules if entry is not None else COMMAND_MODULES)
         from imr.cli.core import app

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -31,8 +32,12 @@ def default_tree_path() -> Path:
     return Path(str(resources.files(__name__) / "default_tree.json"))
 
 
+@cache
 def default_tree() -> ProcessTree:
-    return load_tree(default_tree_path())
+    """The bundled tree, read once per process (it is frozen). It is not re-checked
+    here: tests/test_process_tree.py checks it, and the check costs more than a small
+    run's planning."""
+    return parse_model(ProcessTree, read_json(default_tree_path(), TreeError), "tree", TreeError)
 
 
 __all__ = [

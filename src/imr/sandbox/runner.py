@@ -9,11 +9,13 @@ down.
 
 from __future__ import annotations
 
+import atexit
 import json
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -85,6 +87,29 @@ class Warm:
 
     def __exit__(self, *_: object) -> None:
         self.close()
+
+
+_spare: Warm | None = None
+_spare_lock = threading.Lock()
+
+
+def prestart() -> None:
+    """Start a sandbox process now for this process's next run (`spare`). The command
+    line calls it before it loads the run command, so that the sandbox's start-up
+    overlaps imr's own; a spare nobody takes is stopped at exit."""
+    global _spare
+    with _spare_lock:
+        if _spare is None:
+            _spare = Warm()
+            atexit.register(_spare.close)
+
+
+def spare() -> Warm:
+    """The process `prestart` started, or a new one."""
+    global _spare
+    with _spare_lock:
+        taken, _spare = _spare, None
+    return taken if taken is not None else Warm()
 
 
 def run_job(job: dict[str, Any], limits: Limits, warm: Warm | None = None) -> dict[str, Any]:
