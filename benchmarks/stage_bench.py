@@ -36,7 +36,7 @@ from benchmarks.common import RESULTS, machine_info, md_table, measured_on, writ
 from imr import examples
 from imr.generate import LineSpec, generate_line
 from imr.goals import GoalSpec
-from imr.pipeline import RunOptions, run
+from imr.pipeline import RunOptions, RunResult, run
 from imr.report.run_files import write_run
 from imr.scene import load_scene
 from imr.scene.models import Scene, Workpiece
@@ -74,8 +74,9 @@ def line_cell(parts: int, seed: int = 0) -> tuple[Scene, GoalSpec]:
     return scene, GoalSpec.model_validate({"goals": goals})
 
 
-def measure(kind: str, parts: int) -> dict[str, Any]:
-    """One whole run of one cell, every stage's seconds (None where it did not get there)."""
+def measure(kind: str, parts: int, png: bool = False) -> dict[str, Any]:
+    """One whole run of one cell, every stage's seconds (None where it did not get there);
+    `png`: the run's files include the PNG figures, as with `imr run --png`."""
     if kind == "polishing":
         scene, instruction = polishing_cell(parts)
         options = RunOptions(planner="symbolic")
@@ -90,19 +91,27 @@ def measure(kind: str, parts: int) -> dict[str, Any]:
     timings["outcome"] = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
-        write_run(result, Path(out))
+        write_run(result, Path(out), figures=png)
         timings["files"] = time.perf_counter() - t0
     return {
         "kind": kind,
         "parts": parts,
         "operations": summary["operations"],
         "ok": result.ok,
-        "error": None if result.error is None else str(result.error)[:200],
+        "error": _error(result),
         "failed_stage": result.failed_stage,
         "makespan": summary["makespan"],
         "seconds": {k: None if v is None else round(v, 4) for k, v in timings.items()},
         "total_s": round(time.perf_counter() - began, 3),
     }
+
+
+def _error(result: RunResult) -> str | None:
+    """Why the run failed: its stage's error, or the execution's (a refused program)."""
+    if result.error is not None:
+        return str(result.error)[:200]
+    failure = result.execution.error if result.execution is not None else None
+    return None if failure is None else failure.message[:200]
 
 
 def exponent(rows: list[dict[str, Any]], stage: str, fit_from: int) -> float | None:
@@ -121,6 +130,10 @@ def exponent(rows: list[dict[str, Any]], stage: str, fit_from: int) -> float | N
     if sxx == 0:
         return None
     return round(sum((x - mx) * (y - my) for x, y in points) / sxx, 2)
+
+
+def _why(row: dict[str, Any]) -> str:
+    return str(row["failed_stage"] or row.get("error") or "not reached")
 
 
 def markdown(doc: dict[str, Any]) -> str:
@@ -154,6 +167,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--kinds", nargs="+", choices=KINDS, default=list(KINDS))
     p.add_argument("--fit-from", type=int, default=300, help="fit exponents from N operations")
     p.add_argument("--label", default="now", help="what this run measures, for the page")
+    p.add_argument("--png", action="store_true", help="files: also the PNG figures (--png)")
     p.add_argument("--out", type=Path, default=RESULTS / "stages.json", help="JSON output")
     return p.parse_args(argv)
 
@@ -165,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for kind in args.kinds:
         for parts in args.parts:
-            row = measure(kind, parts)
+            row = measure(kind, parts, args.png)
             rows.append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
     exponents = {}

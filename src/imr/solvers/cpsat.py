@@ -29,11 +29,18 @@ from imr.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolverOptions, SolveStatus
 from imr.solvers.bounds import heads, lower_bound, tails
 from imr.solvers.dispatch import best_heuristic, sample_mwkr
+from imr.solvers.line_bound import blocking_bound
+from imr.solvers.linesearch import line_search
 
 #: From this many operations on, search only for better schedules (see the module).
 LARGE_MODEL = 500
 #: The share of the time limit that large models spend on randomized dispatching first.
 SAMPLING_SHARE = 0.4
+#: The share of the time limit that large models spend on the line search instead
+#: (`imr.solvers.linesearch`, one search per worker): it improves on randomized MWKR,
+#: so it gets more. CP-SAT's LNS still takes a few steps off its schedule in the rest
+#: (on the 1,000-operation lines, 0.85 left it no time for that and gained nothing).
+LINE_SHARE = 0.6
 #: Seconds per operation kept back from the search for reading and left-shifting the
 #: solution, so that the whole call stays within its time limit.
 FINISH_PER_OPERATION = 1e-4
@@ -162,16 +169,28 @@ class CpSatSolver:
 
     name = "cpsat"
 
+    def __init__(self, plain: bool = False) -> None:
+        """`plain`: large models start from randomized MWKR instead of the line search
+        (the behaviour before it, kept for benchmarks/line_bench.py to compare)."""
+        self.plain = plain
+
     def solve(self, graph: DisjunctiveGraph, options: SolverOptions) -> SolveResult:
         began = time.perf_counter()
         proved = lower_bound(graph)
-        warm = best_heuristic(graph, options, proved)
         large = len(graph.nodes) >= LARGE_MODEL
+        if large and not self.plain:
+            proved = max(proved, blocking_bound(graph))
+        warm = best_heuristic(graph, options, proved)
         if large:
-            until = began + SAMPLING_SHARE * options.time_limit
-            sampled = sample_mwkr(graph, until, options.seed).schedule
+            if self.plain:
+                until = began + SAMPLING_SHARE * options.time_limit
+                sampled = sample_mwkr(graph, until, options.seed).schedule
+            else:
+                until = began + LINE_SHARE * options.time_limit
+                sampled = line_search(graph, warm.schedule, until, options.seed, options.workers)
             if sampled is not None and (warm.makespan is None or sampled.makespan < warm.makespan):
-                warm = SolveResult("mwkr", SolveStatus.FEASIBLE, sampled, proved, 0.0)
+                label = "mwkr" if self.plain else "line"
+                warm = SolveResult(label, SolveStatus.FEASIBLE, sampled, proved, 0.0)
         model = _Model(graph, proved, warm.makespan)
         if warm.schedule is not None:
             model.hint(warm.schedule)
