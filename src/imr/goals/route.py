@@ -88,7 +88,7 @@ class Router:
         self._check_blocked()
         for op, machines in self.spread.items():
             if len(machines) > 1:
-                parts = [f"{m} ({', '.join(w)})" for m, w in machines.items()]
+                parts = [f"{m} ({_few(w)})" for m, w in machines.items()]
                 self.notes.append(
                     f"{op.value} is spread over {' and '.join(parts)} so that it can run in "
                     "parallel"
@@ -310,3 +310,10 @@ class Router:
         self._go(wp, target)
         self.bases[base] = (wp, target)
         return target
+
+
+def _few(names: list[str], shown: int = 6) -> str:
+    """Names for a note: all of a few, or the first ones and how many in all."""
+    if len(names) <= shown:
+        return ", ".join(names)
+    return f"{', '.join(names[:shown])}, ... ({len(names)} in all)"

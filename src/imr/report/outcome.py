@@ -11,6 +11,9 @@ from imr.execution.result import ExecutionError
 from imr.report.htmlkit import esc, facts, missing, section, table
 from imr.report.load import RunFiles
 
+#: Above this many goal states, the reached ones are folded away (the missed stay shown).
+FOLD_GOALS = 40
+
 STAGE_WORDS = {
     "plan": "planning (the instruction could not be turned into a valid plan)",
     "graph": "building the disjunctive graph",
@@ -129,9 +132,19 @@ def outcome_section(files: RunFiles) -> str:
     reached = set(map(str, s.get("reached") or status.get("reached") or []))
     marks = [(("✔ reached" if g in reached else "✘ missed"), g) for g in goal]
     parts.append(f"<h3>Goal states ({len(reached)}/{len(goal)} reached)</h3>")
-    parts.append(
-        table(("", "goal state"), marks, "goal") if marks else missing("No goal: no plan.")
-    )
+    missed = [m for m in marks if m[0] != "✔ reached"]
+    if len(marks) > FOLD_GOALS:  # a large cell: what was missed in view, the rest folded
+        if missed:
+            parts.append(table(("", "goal state"), missed, "goal"))
+        rest = [m for m in marks if m[0] == "✔ reached"]
+        parts.append(
+            f"<details><summary>{len(rest)} goal states reached (show them)</summary>"
+            f"{table(('', 'goal state'), rest, 'goal-reached')}</details>"
+        )
+    else:
+        parts.append(
+            table(("", "goal state"), marks, "goal") if marks else missing("No goal: no plan.")
+        )
     side = [f for f in status.get("status") or [] if f not in set(goal)]
     if side:
         parts.append(

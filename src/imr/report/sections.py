@@ -60,9 +60,24 @@ def cell_section(files: RunFiles, drawing: CellDrawing | None) -> str:
         "<h3>Machines</h3>",
         table(("machine", "kind", "hosts", "capacity", "exclusive", "mounted camera"), machines),
         "<h3>Workpieces</h3>",
-        table(("workpiece", "type", "starts on", "states", "assembled onto"), wps),
+        _folded(
+            table(("workpiece", "type", "starts on", "states", "assembled onto"), wps),
+            len(wps),
+            "workpieces",
+        ),  # fmt: skip
     ]
     return section("cell", "Cell", "\n".join(body))
+
+
+WP_HEADER = ("workpiece", "type", "starts on", "states", "assembled onto")
+#: Tables longer than this many rows are folded (a cell of hundreds of parts).
+FOLD_ROWS = 40
+
+
+def _folded(html: str, rows: int, what: str) -> str:
+    if rows <= FOLD_ROWS:
+        return html
+    return f"<details><summary>{rows} {what} (show them)</summary>{html}</details>"
 
 
 def plan_section(files: RunFiles) -> str:
