@@ -60,11 +60,7 @@ def cell_section(files: RunFiles, drawing: CellDrawing | None) -> str:
         "<h3>Machines</h3>",
         table(("machine", "kind", "hosts", "capacity", "exclusive", "mounted camera"), machines),
         "<h3>Workpieces</h3>",
-        _folded(
-            table(("workpiece", "type", "starts on", "states", "assembled onto"), wps),
-            len(wps),
-            "workpieces",
-        ),  # fmt: skip
+        _folded(table(WP_HEADER, wps), len(wps), "workpieces"),
     ]
     return section("cell", "Cell", "\n".join(body))
 
