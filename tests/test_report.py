@@ -407,3 +407,27 @@ def test_a_large_run_reports_without_drawing_g_and_with_a_sampled_compact_slider
     assert len(frames[0]["markers"]) == parts
     moved = [len(f["markers"]) for f in frames[1:]]
     assert max(moved) < parts / 2 and sum(moved) > 0
+
+
+def test_a_crowded_machine_draws_a_few_discs_inside_the_drawing_and_says_so() -> None:
+    """A pallet of 60 parts: its box shows MAX_ROWS rows, the other parts are out of
+    sight until they get a place in view, and the caption says how many it draws."""
+    from imr.report.svg_cell import HIDDEN, MAX_ROWS, PER_ROW, CellDrawing
+    from imr.report.states import StepState
+    from tests.conftest import polishing_with
+
+    scene, _ = polishing_with(60)
+    start = StepState(
+        0,
+        {w.id: scene.initial_location[w.id] for w in scene.workpieces},
+        {w.id: [] for w in scene.workpieces},
+        {r.id: None for r in scene.robots},
+    )
+    drawing = CellDrawing(scene, [start])
+    at = drawing.markers(start)
+    shown = [xy for xy in at.values() if xy != HIDDEN]
+    assert len(shown) == PER_ROW * MAX_ROWS
+    (px, py), (w, h) = drawing.machine_px("Pallet"), drawing.box["Pallet"]
+    for x, y in shown:  # inside the pallet's box, so inside the drawing
+        assert px - w / 2 < x < px + w / 2 and py - h / 2 < y < py + h / 2
+    assert "up to 60 parts, 20 drawn" in drawing.svg(start, "cell")

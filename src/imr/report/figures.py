@@ -31,7 +31,7 @@ from imr.report.layout import (
     too_large_to_draw,
 )
 from imr.report.load import RunFiles
-from imr.report.svg_cell import CellDrawing, short
+from imr.report.svg_cell import HIDDEN, CellDrawing, short
 from imr.report.svg_graphs import SIDE, style_of
 
 matplotlib.rcParams["text.parse_math"] = False  # names are text: "$" is a dollar sign
@@ -77,7 +77,13 @@ def cell_png(drawing: CellDrawing, path: Path) -> Path:
         )
         ax.text(x, y - h / 2 + 12, m.id, ha="center", va="center", fontsize=7, weight="bold")
         ax.text(
-            x, y + h / 2 + 10, m.kind.value, ha="center", va="center", fontsize=6, color="#616161"
+            x,
+            y + h / 2 + 10,
+            m.kind.value + drawing.crowded(m.id),
+            ha="center",
+            va="center",
+            fontsize=6,
+            color="#616161",
         )
     for r in scene.robots:
         x, y = drawing.robot_px(r.id)
@@ -87,6 +93,8 @@ def cell_png(drawing: CellDrawing, path: Path) -> Path:
     if drawing.states:
         start = drawing.states[0]
         for wid, (x, y) in drawing.markers(start).items():
+            if (x, y) == HIDDEN:  # beyond what the machine's box draws
+                continue
             ax.add_patch(
                 Circle(
                     (x, y),

@@ -27,6 +27,8 @@ from imr.scene.models import Scene
 
 WP_R, WP_GAP, PER_ROW = 8.0, 20.0, 5
 ROW_GAP = 32.0  # a disc and its label below it
+MAX_ROWS = 4  # rows of discs a machine's box shows; parts beyond are kept out of sight
+HIDDEN = (-1000.0, -1000.0)  # where a disc out of sight goes
 CHAR_W = 6.2  # px per character of a 10 px label
 
 
@@ -50,7 +52,7 @@ class CellDrawing:
         return {
             m: (
                 max(104.0, min(most[m], PER_ROW) * self.gap + 24),
-                42.0 + ((most[m] - 1) // PER_ROW + 1) * ROW_GAP,
+                42.0 + min((most[m] - 1) // PER_ROW + 1, MAX_ROWS) * ROW_GAP,
             )
             for m in most
         }
@@ -98,13 +100,14 @@ class CellDrawing:
         return self.frame.px(self.layout.robots[rid])
 
     def markers(self, state: StepState) -> dict[str, XY]:
-        """Where each workpiece's disc goes in this state."""
+        """Where each workpiece's disc goes in this state (in the scene's order)."""
         out: dict[str, XY] = {}
         groups: dict[str, list[str]] = {}
         for w in self.scene.workpieces:
             groups.setdefault(state.location.get(w.id, ""), []).append(w.id)
         for where, members in groups.items():
-            out.update(zip(members, self._places(where, len(members)), strict=True))
+            for i, wid in enumerate(members):
+                out[wid] = self._disc_xy(where, i, len(members))
         return out
 
     @cached_property
@@ -134,40 +137,25 @@ class CellDrawing:
         return out
 
     def _slot_xy(self, where: str, i: int) -> XY:
+        return self._disc_xy(where, i, self.most.get(where, 1))
+
+    def _disc_xy(self, where: str, i: int, n: int) -> XY:
+        """Disc `i` of `n` at `where`: in a machine's box, rows of PER_ROW from under its
+        name, at most MAX_ROWS of them (a part in a later place is kept out of sight:
+        a box of a hundred parts would not fit the drawing, and its caption says so);
+        in a row beside a robot; top left if nowhere."""
         if where in self.layout.machines:
+            if i >= PER_ROW * MAX_ROWS:
+                return HIDDEN
             x, y = self.machine_px(where)
-            n = min(self.most.get(where, 1), PER_ROW)
-            return (x - (n - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
-                    y + 6 + (i // PER_ROW) * ROW_GAP)  # fmt: skip
+            top = y - self.box[where][1] / 2
+            across = min(n, PER_ROW)
+            return (x - (across - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
+                    top + 40 + (i // PER_ROW) * ROW_GAP)  # fmt: skip
         if where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
             x, y = self.robot_px(where[len(ROBOT) :])
             return (x + 24 + i * self.gap, y - 18)
         return (14 + i * self.gap, 14.0)
-
-    @cached_property
-    def _placed(self) -> dict[tuple[str, int], tuple[XY, ...]]:
-        return {}  # (where, count) -> places: asked for again at every frame
-
-    def _places(self, where: str, count: int) -> tuple[XY, ...]:
-        key = (where, count)
-        if key not in self._placed:
-            self._placed[key] = self._compute_places(where, count)
-        return self._placed[key]
-
-    def _compute_places(self, where: str, count: int) -> tuple[XY, ...]:
-        """The disc positions of `count` workpieces at `where`, in the scene's order."""
-        if where in self.layout.machines:
-            x, y = self.machine_px(where)
-            n = min(count, PER_ROW)
-            return tuple(
-                (x - (n - 1) * self.gap / 2 + (i % PER_ROW) * self.gap,
-                 y + 6 + (i // PER_ROW) * ROW_GAP)
-                for i in range(count)
-            )  # fmt: skip
-        if where.startswith(ROBOT) and where[len(ROBOT) :] in self.layout.robots:
-            x, y = self.robot_px(where[len(ROBOT) :])
-            return tuple((x + 24 + i * self.gap, y - 18) for i in range(count))
-        return tuple((14 + i * self.gap, 14.0) for i in range(count))
 
     def fill(self, state: StepState, wid: str) -> str:
         return self._colours[wid] if state.states.get(wid) else "#ffffff"
@@ -256,8 +244,14 @@ class CellDrawing:
             'rx="7" fill="#f5f5f5" stroke="#616161" stroke-width="1.5"/>'
             f'<text x="{x:.1f}" y="{y - h / 2 + 14:.1f}" class="m-label">{esc(name)}</text>'
             f'<text x="{x:.1f}" y="{y + h / 2 + 13:.1f}" class="m-kind">{esc(kind)} · cap {cap}'
-            "</text></g>"
+            f"{esc(self.crowded(mid))}</text></g>"
         )
+
+    def crowded(self, mid: str) -> str:
+        """Said under a box that holds more parts than it draws."""
+        shown = PER_ROW * MAX_ROWS
+        most = self.most.get(mid, 1)
+        return f" · up to {most} parts, {shown} drawn" if most > shown else ""
 
     def _robot(self, rid: str) -> str:
         x, y = self.robot_px(rid)
