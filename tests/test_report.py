@@ -412,8 +412,8 @@ def test_a_large_run_reports_without_drawing_g_and_with_a_sampled_compact_slider
 def test_a_crowded_machine_draws_a_few_discs_inside_the_drawing_and_says_so() -> None:
     """A pallet of 60 parts: its box shows MAX_ROWS rows, the other parts are out of
     sight until they get a place in view, and the caption says how many it draws."""
-    from imr.report.svg_cell import HIDDEN, MAX_ROWS, PER_ROW, CellDrawing
     from imr.report.states import StepState
+    from imr.report.svg_cell import HIDDEN, MAX_ROWS, PER_ROW, CellDrawing
     from tests.conftest import polishing_with
 
     scene, _ = polishing_with(60)
