@@ -152,7 +152,7 @@ def test_f_is_acyclic_and_left_shift_keeps_feasibility(graph: DisjunctiveGraph) 
 
 
 def test_partner_arcs_make_assembly_wait_for_its_base_and_keep_it_there() -> None:
-    from imr.programs.examples import bundled_examples_dir, load_example
+    from imr.program_examples import bundled_examples_dir, load_example
 
     example = load_example(bundled_examples_dir() / "gearbox_cover_screwing")
     graph = build_graph(example.scene, example.plan)

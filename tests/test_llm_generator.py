@@ -16,9 +16,9 @@ from imr.llm import LLMConfig, OpenAIBackend
 from imr.plan import TaskPlan, load_plan
 from imr.process_tree import default_tree, default_tree_path
 from imr.process_tree.synthesis import synthesize_tree
+from imr.program_examples import ProgramExample
 from imr.programs import generate_program, render_program
 from imr.programs.checking import simulation_checker
-from imr.programs.examples import ProgramExample
 from imr.programs.llm_generator import generate_with_llm
 from imr.scene import Scene, load_scene
 from imr.solvers import solve
@@ -202,7 +202,7 @@ def test_without_the_tree_the_prompt_carries_the_examples(
     llm_server: ScriptedLLM, cell: tuple[Scene, TaskPlan, ScheduleGraph]
 ) -> None:
     """The paper's "w/o T" ablation: examples E instead of the tree, same checking loop."""
-    from imr.programs.examples import load_examples
+    from imr.program_examples import load_examples
     from imr.programs.generators import GenerationInputs, generate
 
     scene, plan, f = cell

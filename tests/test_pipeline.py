@@ -151,7 +151,7 @@ def test_offline_without_a_cached_answer_fails_clearly(
 
 def _bundled_cells() -> list[Any]:
     from imr import examples
-    from imr.programs.examples import bundled_examples_dir
+    from imr.program_examples import bundled_examples_dir
 
     cells = [
         (

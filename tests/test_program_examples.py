@@ -33,7 +33,7 @@ from imr.graph.schedule_graph import orient
 from imr.plan import check_plan
 from imr.plan.effects import plan_effects
 from imr.plan.models import Operation
-from imr.programs.examples import (
+from imr.program_examples import (
     ProgramExample,
     bundled_examples_dir,
     load_example,

@@ -16,8 +16,8 @@ from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.plan import TaskPlan, load_plan
 from imr.plan.effects import plan_effects
 from imr.process_tree import default_tree
+from imr.program_examples import ProgramExample, load_examples
 from imr.programs import generate_program, parse_program, render_program
-from imr.programs.examples import ProgramExample, load_examples
 from imr.scene import Scene, load_scene
 from imr.solvers import solve
 from tests.conftest import DATA, polishing_with

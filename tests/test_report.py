@@ -17,6 +17,7 @@ import pytest
 from typer.testing import CliRunner
 
 import imr.pipeline
+from imr.bench.html import SECTIONS as BENCH_SECTIONS
 from imr.bench.methods.base import MethodRun
 from imr.bench.methods.oracle import OracleMethod
 from imr.cli import app
@@ -25,7 +26,6 @@ from imr.execution import execute
 from imr.pipeline import RunOptions, RunResult, run
 from imr.plan import load_plan
 from imr.planners.base import PlanResult
-from imr.report.bench_html import SECTIONS as BENCH_SECTIONS
 from imr.report.html import FIGURES, SECTIONS
 from imr.report.load import read_run
 from imr.report.program_view import highlight_line

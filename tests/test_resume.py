@@ -28,6 +28,7 @@ from imr.simulator.faults import (
     FaultPlan,
     parse_fault,
 )
+from imr.skills import SKILLS
 from tests.resume_checks import FAST, Outcome, fault_and_resume, fault_points
 from tests.strategies import random_cells
 
@@ -39,12 +40,12 @@ def polishing() -> tuple[Scene, str]:  # the scene and its instruction
 
 
 def faulted(cell: tuple[Scene, str], spec: str, policy: str = "continue") -> RunResult:
-    plan = FaultPlan((parse_fault(spec),))
+    plan = FaultPlan((parse_fault(spec, SKILLS),))
     return run(*cell, replace(FAST, faults=plan, on_fault=policy))
 
 
 def test_a_fault_spec_names_operation_skill_occurrence_and_kind() -> None:
-    assert parse_fault("O4:move_by_path#3:dropped") == FaultAt(
+    assert parse_fault("O4:move_by_path#3:dropped", SKILLS) == FaultAt(
         "O4", "move_by_path", 3, FaultKind.DROPPED
     )
     for bad, why in [
@@ -53,7 +54,7 @@ def test_a_fault_spec_names_operation_skill_occurrence_and_kind() -> None:
         ("O4:motion_plan:melt", "kind"),
     ]:
         with pytest.raises(UserError, match=why):
-            parse_fault(bad)
+            parse_fault(bad, SKILLS)
 
 
 def test_a_fault_stops_what_depends_on_it_and_records_the_state(

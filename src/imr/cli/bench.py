@@ -11,6 +11,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from imr.bench import Tier, load_dataset
+from imr.bench.html import build_bench_report
 from imr.bench.methods import METHODS
 from imr.bench.report import (
     METRICS,
@@ -28,7 +29,6 @@ from imr.cli.llm_options import BaseUrlOpt, CacheOpt, ModelOpt, NoCacheOpt, Offl
 from imr.errors import UserError
 from imr.files import folder, read_text, write_text
 from imr.llm import OpenAIBackend
-from imr.report.bench_html import build_bench_report
 
 bench_app = typer.Typer(
     help="IMR-Bench: run methods, list and show tasks.", invoke_without_command=True

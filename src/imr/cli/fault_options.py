@@ -11,6 +11,7 @@ import typer
 from imr.cli.core import out
 from imr.execution import ON_FAULT, StopRecord
 from imr.simulator.faults import DROPPED, FaultPlan, parse_fault
+from imr.skills import SKILLS
 
 FailOpt = Annotated[
     list[str] | None,
@@ -34,7 +35,7 @@ OnFaultOpt = Annotated[
 
 
 def fault_plan(fail: list[str] | None, rate: float, seed: int) -> FaultPlan | None:
-    plan = FaultPlan(tuple(parse_fault(s) for s in fail or ()), rate, seed)
+    plan = FaultPlan(tuple(parse_fault(s, SKILLS) for s in fail or ()), rate, seed)
     return plan if plan.active else None
 
 

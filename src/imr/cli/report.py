@@ -23,7 +23,7 @@ def report_command(
     if not run_dir.is_dir():
         raise UserError(f"{run_dir} is not a directory (give the --out directory of a run)")
     if (run_dir / "records.jsonl").is_file():
-        from imr.report.bench_html import build_bench_report
+        from imr.bench.html import build_bench_report
 
         path = build_bench_report(run_dir)
     elif (run_dir / "summary.json").is_file() or (run_dir / "scene.json").is_file():

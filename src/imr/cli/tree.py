@@ -14,7 +14,7 @@ from imr.files import write_text
 from imr.process_tree import default_tree_path, load_tree
 from imr.process_tree.render import rich_tree, tree_to_dot
 from imr.process_tree.synthesis import synthesize_tree
-from imr.programs.examples import load_examples
+from imr.program_examples import load_examples
 
 tree_app = typer.Typer(
     help="Validate, show and synthesize operation process trees.", no_args_is_help=True

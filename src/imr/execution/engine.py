@@ -1,6 +1,6 @@
 """Running a program against the simulated cell, step by step, in F's order.
 
-This module runs **inside the sandbox process only** (`imr.sandbox.child`). It defines
+This module runs **inside the sandbox process only** (`imr.execution.child`). It defines
 the program's functions, matches each function call P_C to the operation it performs,
 then walks the steps: at each step it releases what finished operations held, starts the
 operations whose F-predecessors have all finished, and runs each one's function call.

@@ -18,7 +18,7 @@ from imr.llm import LLM, Message, ParseError, extract_json
 from imr.llm.prompts import render_prompt
 from imr.process_tree.model import ProcessTree
 from imr.process_tree.validate import check_tree
-from imr.programs.examples import ProgramExample
+from imr.program_examples import ProgramExample
 
 PROMPTS = "imr.process_tree"
 

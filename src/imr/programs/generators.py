@@ -11,9 +11,9 @@ from imr.graph.schedule_graph import ScheduleGraph
 from imr.llm import LLM
 from imr.plan.models import TaskPlan
 from imr.process_tree import ProcessTree, default_tree
+from imr.program_examples import load_examples
 from imr.programs.checking import simulation_checker
 from imr.programs.deterministic import generate_program
-from imr.programs.examples import load_examples
 from imr.programs.llm_generator import GenerationReport, generate_with_llm
 from imr.programs.model import Program
 from imr.programs.render import render_program

@@ -17,7 +17,7 @@ from imr.llm import LLM, Message, ParseError, extract_python
 from imr.llm.prompts import render_prompt
 from imr.plan.models import TaskPlan
 from imr.process_tree.model import ProcessTree
-from imr.programs.examples import ProgramExample
+from imr.program_examples import ProgramExample
 from imr.programs.model import TYPE_LABEL, Program
 from imr.programs.render import parse_program
 from imr.sandbox import check_program

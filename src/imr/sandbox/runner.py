@@ -54,7 +54,10 @@ def _explain_exit(code: int, stderr: str, limits: Limits) -> dict[str, Any]:
     return _failure("sandbox", f"the sandbox process failed: {last[0][:300]}")
 
 
-_COMMAND = [sys.executable, "-I", "-m", "imr.sandbox.child"]
+#: The sandbox process's entry point: the execution engine's side of the job (named, not
+#: imported: the sandbox sits below execution and runs whatever that module runs).
+CHILD = "imr.execution.child"
+_COMMAND = [sys.executable, "-I", "-m", CHILD]
 _ENV = {"PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "0"}
 
 

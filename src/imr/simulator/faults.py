@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import random
 import re
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
@@ -75,16 +76,16 @@ class FaultAt:
 _SPEC = re.compile(r"^(?P<op>[^:#\s]+):(?P<skill>[a-z_]+)(?:#(?P<n>\d+))?(?::(?P<kind>[a-z_]+))?$")
 
 
-def parse_fault(text: str) -> FaultAt:
-    """`O4:detect_object`, `O4:move_by_path#2`, `O4:move_by_path:dropped`."""
-    from imr.skills import SKILLS  # the skill names; imported late, skills import this module
-
+def parse_fault(text: str, skills: Collection[str]) -> FaultAt:
+    """`O4:detect_object`, `O4:move_by_path#2`, `O4:move_by_path:dropped`. `skills`:
+    the skill names a fault may name (the caller passes `imr.skills.SKILLS`: the skills
+    apply the faults, so this module, below them, does not import them)."""
     match = _SPEC.match(text.strip())
     if match is None:
         raise UserError(f"--fail {text!r}: write OPERATION:SKILL[#N][:KIND], e.g. O4:detect_object")
     skill = match["skill"]
-    if skill not in SKILLS:
-        raise UserError(f"--fail {text!r}: no skill {skill!r} (skills: {', '.join(SKILLS)})")
+    if skill not in skills:
+        raise UserError(f"--fail {text!r}: no skill {skill!r} (skills: {', '.join(skills)})")
     kind = None
     if match["kind"]:
         try:

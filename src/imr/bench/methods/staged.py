@@ -41,8 +41,8 @@ from imr.llm.prompts import render_prompt
 from imr.plan.models import Allocation, Operation, Precedence, TaskPlan
 from imr.plan.validate import check_plan
 from imr.process_tree import default_tree
+from imr.program_examples import load_examples
 from imr.programs.checking import simulation_checker
-from imr.programs.examples import load_examples
 from imr.programs.generators import GenerationInputs, generate
 from imr.programs.llm_generator import PROMPTS as PROGRAM_PROMPTS
 from imr.programs.llm_generator import _examples_text, generate_with_llm

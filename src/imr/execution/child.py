@@ -1,4 +1,4 @@
-"""Entry point of the sandbox process: `python -I -m imr.sandbox.child`.
+"""Entry point of the sandbox process: `python -I -m imr.execution.child`.
 
 Reads one JSON job from stdin, lowers its own limits (CPU time, address space, file
 size), runs the program through the execution engine, and writes one JSON result to
