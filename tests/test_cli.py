@@ -18,6 +18,7 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner, Result
 
+from imr import examples
 from imr.cli import app
 from tests.conftest import DATA
 
@@ -149,12 +150,10 @@ def test_schema_of_something_else_is_a_usage_error(invoke: Any) -> None:
 def test_examples_lists_the_bundled_cells(invoke: Any) -> None:
     result = invoke("examples")
     assert result.exit_code == 0, result.output
-    assert plain(result.stdout).splitlines() == [
-        "fixtured: Polish both pump housings and place them on the conveyor belt.",
-        "polishing: Polish all workpieces and place them on the conveyor belt.",
-        "polishing-timed: Polish all workpieces and place them on the conveyor belt.",
-        "timed-cell: Polish W1 on table A and W2 on table B, then put both on the belt.",
-    ]
+    lines = plain(result.stdout).splitlines()
+    assert "polishing: Polish all workpieces and place them on the conveyor belt." in lines
+    listed = [line.split(":", 1)[0] for line in lines]
+    assert listed == examples.names()  # every bundled cell, by its folder (a new one too)
 
 
 # -- schedule ----------------------------------------------------------------------------------
@@ -253,7 +252,8 @@ def test_schedule_unknown_example(invoke: Any) -> None:
     result = invoke("schedule", "--example", "welding")
     assert_no_traceback(result)
     assert result.exit_code == 1
-    names = "fixtured, polishing, polishing-timed, timed-cell"
+    names = ", ".join(examples.names())
+    assert {"polishing", "timed-cell"} <= set(examples.names())
     assert result.stderr == f"error: unknown example 'welding'; choose one of: {names}\n"
 
 

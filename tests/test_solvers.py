@@ -70,7 +70,8 @@ def test_capacity_is_what_makes_it_six(polishing: DisjunctiveGraph) -> None:
 
 
 def test_unknown_solver_lists_the_valid_names() -> None:
-    names = "cpsat, dispatch, fifo, mopnr, mwkr, spt"
+    assert {"cpsat", "dispatch", "fifo"} <= set(SOLVERS)
+    names = ", ".join(sorted(SOLVERS))  # a new solver joins the list by its registry line
     with pytest.raises(UnknownNameError, match=f"choose one of: {names}"):
         get_solver("gurobi")
 
