@@ -17,6 +17,7 @@ if TYPE_CHECKING:
     from imr.plan import TaskPlan
     from imr.scene import Scene
 
+ROOT = Path(__file__).resolve().parents[1]  # the repository
 DATA = Path(__file__).parent / "data"
 _LOOPBACK = {"127.0.0.1", "::1", "localhost"}
 _real_connect = socket.socket.connect

@@ -22,9 +22,10 @@ from imr.goals.models import GoalSpec
 from imr.plan.models import Operation, Precedence, TaskPlan
 from imr.scene import Scene, parse_scene
 from imr.vocabulary import OperationType
+from tests.conftest import ROOT
 from tests.strategies import random_cells
 
-EXAMPLE = Path(__file__).parents[1] / "src/imr/examples/polishing/scene.json"
+EXAMPLE = ROOT / "src/imr/examples/polishing/scene.json"
 
 
 def _scene() -> Scene:

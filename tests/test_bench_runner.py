@@ -19,7 +19,7 @@ from imr.execution import execute
 from imr.graph import build_graph
 from imr.graph.schedule_graph import orient
 from imr.schedules import Schedule, Slot
-from tests.conftest import DATA
+from tests.conftest import DATA, ROOT
 
 MINI = DATA / "bench"
 
@@ -74,7 +74,7 @@ def test_a_program_with_a_failing_step_has_exe_zero_and_gcr_below_one(mini: Data
     starts = {"O1": 0, "O4": 1, "O2": 1, "O5": 2, "O3": 2, "O7": 3, "O6": 3, "O8": 4, "O9": 5}
     robot = {a.operation: a.robot for a in task.ground_truth.allocations}
     f = orient(graph, Schedule.of([Slot(o, starts[o], starts[o] + 1, robot[o]) for o in order]))
-    program = (Path(__file__).parents[1] / "src/imr/examples/polishing/program.py").read_text()
+    program = (ROOT / "src/imr/examples/polishing/program.py").read_text()
     # The last unload calls the polishing function, which fails at its first skill after
     # everything but W3's unload is done.
     last = "def operation9(operation_type, workpiece, machine_1, machine_2, robot):\n"

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from imr.errors import InstanceFormatError
 from imr.jobshop import load_fjsp, load_jssp, parse_fjsp, parse_jssp
 from imr.solvers import SOLVERS, SolverOptions, SolveStatus, solve
+from tests.conftest import ROOT
 
 # Two jobs on two machines: J0 = M0(3) then M1(2); J1 = M1(2) then M0(4).
 # Best: J0 on M0 in [0,3), J1 on M1 in [0,2); J0 on M1 in [3,5), J1 on M0 in [3,7) -> 7.
@@ -194,7 +193,7 @@ def test_fjsp_missing_or_binary_file_is_a_clear_error(tmp_path) -> None:
 
 
 def test_carried_fjsp_instances_all_parse() -> None:
-    data = Path(__file__).resolve().parents[1] / "benchmarks" / "data" / "fjsp"
+    data = ROOT / "benchmarks" / "data" / "fjsp"
     files = sorted(data.glob("*.txt"))
     assert len(files) == 39
     graphs = {f.stem: load_fjsp(f) for f in files}

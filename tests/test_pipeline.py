@@ -161,7 +161,9 @@ def _bundled_cells() -> list[Any]:
         )
         for name in examples.names()
     ]
-    for folder in sorted(p for p in bundled_examples_dir().iterdir() if p.is_dir()):
+    for folder in sorted(
+        p for p in bundled_examples_dir().iterdir() if (p / "scene.json").is_file()
+    ):
         cells.append((folder.name, folder / "scene.json", (folder / "instruction.txt").read_text()))
     return cells
 

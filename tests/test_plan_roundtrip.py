@@ -20,9 +20,10 @@ from imr.plan.models import TaskPlan
 from imr.report.run_files import plan_json
 from imr.scene import Scene
 from imr.solvers import SolverOptions, solve
+from tests.conftest import ROOT
 from tests.strategies import timed_cells
 
-EXAMPLES = Path(__file__).resolve().parent.parent / "src" / "imr" / "examples"
+EXAMPLES = ROOT / "src" / "imr" / "examples"
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))

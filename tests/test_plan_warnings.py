@@ -15,9 +15,9 @@ from imr.goals import compile_goals, parse_goals
 from imr.plan.warnings import scene_warnings
 from imr.scene import Scene, load_scene
 from imr.vocabulary import OperationType
+from tests.conftest import ROOT
 from tests.strategies import random_cells
 
-ROOT = Path(__file__).resolve().parent.parent
 BLIND = ROOT / "tests" / "data" / "planner" / "blind_loader.json"
 GOOD = [
     *sorted((ROOT / "src" / "imr" / "examples").glob("*/scene.json")),

@@ -22,9 +22,10 @@ from imr.planners.symbolic import SymbolicPlanner
 from imr.planners.symbolic.advice import suggestions
 from imr.planners.tolerant import TolerantReader
 from imr.scene import Scene, parse_scene
+from tests.conftest import DATA
 
-DATA = Path(__file__).parent / "data" / "planner"
-BRACKETS = DATA / "bracket_cell.json"
+PLANNER_DATA = DATA / "planner"
+BRACKETS = PLANNER_DATA / "bracket_cell.json"
 
 
 def cell(data: dict[str, Any] | None = None) -> Scene:

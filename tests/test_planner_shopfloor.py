@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 from functools import cache
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -19,17 +18,20 @@ from imr.errors import InstructionError
 from imr.goals.models import GoalSpec
 from imr.planners.symbolic import SymbolicPlanner
 from imr.scene import Scene
+from tests.conftest import DATA, ROOT
 
-DATA = Path(__file__).parent / "data" / "planner"
+PLANNER_DATA = DATA / "planner"
 
 
-BENCH = Path(__file__).parents[1] / "src" / "imr" / "bench" / "data" / "scenes"
+BENCH = ROOT / "src" / "imr" / "bench" / "data" / "scenes"
 
 
 @cache
 def scene(name: str) -> Scene:
     """A planner test scene, or "bench:S09" for one of IMR-Bench's scenes."""
-    path = BENCH / f"{name[6:]}.json" if name.startswith("bench:") else DATA / f"{name}.json"
+    path = (
+        BENCH / f"{name[6:]}.json" if name.startswith("bench:") else PLANNER_DATA / f"{name}.json"
+    )
     return Scene.model_validate(json.loads(path.read_text()))
 
 

@@ -30,9 +30,8 @@ from imr.planners.base import PlanResult
 from imr.planners.symbolic import SymbolicPlanner
 from imr.scene import Scene, load_scene
 from imr.solvers import SolverOptions, solve
+from tests.conftest import DATA, ROOT
 
-ROOT = Path(__file__).parent.parent
-DATA = Path(__file__).parent / "data"
 SCENES = {
     "cell": DATA / "planner" / "cell.json",
     "relay": DATA / "planner" / "relay.json",
@@ -48,7 +47,7 @@ SCENES = {
     "valves": ROOT / "src/imr/program_examples/valve_body_polishing/scene.json",
     "castings": ROOT / "src/imr/program_examples/casting_polishing_line/scene.json",
 }
-EXAMPLES = sorted(p for p in (ROOT / "src/imr/program_examples").iterdir() if p.is_dir())
+EXAMPLES = sorted(p.parent for p in (ROOT / "src/imr/program_examples").glob("*/scene.json"))
 EXAMPLES.append(ROOT / "src/imr/examples/polishing")
 
 Op = tuple[str, str, str, str | None]  # type, workpiece, machine_1, machine_2

@@ -40,8 +40,9 @@ from imr.scene import load_scene
 from imr.scene.models import Scene
 from imr.skills import SKILLS
 from imr.solvers import solve
+from tests.conftest import DATA
 
-HOSTILE = Path(__file__).parent / "data" / "hostile"
+HOSTILE = DATA / "hostile"
 CASES: list[dict[str, Any]] = json.loads((HOSTILE / "cases.json").read_text(encoding="utf-8"))
 BY_NAME = {case["program"]: case for case in CASES}
 

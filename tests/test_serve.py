@@ -22,8 +22,7 @@ from typer.testing import CliRunner
 from imr.cli import app as cli
 from imr.serve import JobManager, create_app
 from imr.serve.app import MAX_BODY
-
-ROOT = Path(__file__).parents[1]
+from tests.conftest import ROOT
 
 
 @pytest.fixture(scope="module")

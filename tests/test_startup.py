@@ -11,7 +11,9 @@ from pathlib import Path
 
 import pytest
 
-SCENE = Path(__file__).parents[1] / "src" / "imr" / "examples" / "polishing" / "scene.json"
+from tests.conftest import ROOT
+
+SCENE = ROOT / "src" / "imr" / "examples" / "polishing" / "scene.json"
 HEAVY = ("ortools", "openai", "matplotlib", "imr.bench", "imr.pipeline", "imr.solvers", "imr.llm")
 
 PROBE = """
