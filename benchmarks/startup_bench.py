@@ -5,7 +5,7 @@
 Each command runs `--runs` times in a fresh interpreter (alternating, so that machine
 noise falls on all alike); the median wall time and its ratio to `python -c pass` are
 printed as a Markdown table. Speed goals belong here, not in timed tests: the suite's
-tests/test_startup.py checks what light commands import instead.
+tests/cli/test_startup.py checks what light commands import instead.
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ from tests.architecture import (
     DOC,
     LAYERS,
     PACKAGE,
+    ROOT,
     generated,
     imports,
     layer_of,
@@ -72,3 +73,20 @@ def test_the_check_catches_a_deliberate_upward_import_and_a_loop(tmp_path: Path)
 def test_the_architecture_page_shows_the_layers_as_the_code_has_them() -> None:
     """Refresh with `.venv/bin/python -m tests.architecture --write`."""
     assert generated() in DOC.read_text(encoding="utf-8")
+
+
+#: Tests of the project as a whole, not of one module.
+WHOLE_PROJECT = {"architecture", "constraints", "end_to_end", "network_guard"}
+
+
+def test_the_tests_mirror_the_package() -> None:
+    """tests/<part>/ holds the tests of src/imr/<part>/; tests/test_<module>.py those of a
+    top-level module (or of the project as a whole)."""
+    tests = ROOT / "tests"
+    for folder in tests.iterdir():
+        if folder.is_dir() and folder.name not in ("data", "__pycache__"):
+            assert (PACKAGE / folder.name / "__init__.py").is_file(), f"tests/{folder.name}/"
+            assert (folder / "__init__.py").is_file(), f"tests/{folder.name}/__init__.py"
+    for path in tests.glob("test_*.py"):
+        name = path.stem.removeprefix("test_")
+        assert (PACKAGE / f"{name}.py").is_file() or name in WHOLE_PROJECT, path.name

@@ -5,7 +5,7 @@ seconds (OR-Tools, the OpenAI client, matplotlib, the bench). So `imr.cli.app` l
 on first use, and `main()` loads only the modules of the command it was given: an editor
 that validates a scene on every save does not wait for the solver to load. `imr --help`
 loads none, nor typer: it is printed as plain text from `COMMANDS`, an index of every
-command with its module and its one-line help. tests/test_startup.py checks the index
+command with its module and its one-line help. tests/cli/test_startup.py checks the index
 against the registered commands (typer renders the same help from both, character for
 character). Add a command to its module and a line here.
 """

@@ -35,7 +35,7 @@ def default_tree_path() -> Path:
 @cache
 def default_tree() -> ProcessTree:
     """The bundled tree, read once per process (it is frozen). It is not re-checked
-    here: tests/test_process_tree.py checks it, and the check costs more than a small
+    here: tests/process_tree/test_process_tree.py checks it, and the check costs more than a small
     run's planning."""
     return parse_model(ProcessTree, read_json(default_tree_path(), TreeError), "tree", TreeError)
 

@@ -6,7 +6,7 @@ to the sentence's clauses and the parser goes on after it. A construction is one
 function `(parser, sentence) -> bool`: True when it read something (and moved on), False
 when it does not apply here (and moved nothing). Its words live in the lexicon
 (`lexicon`, `function_words`, `shopfloor_words`, `remark_words`); its row says why it
-stands where it stands; `tests/test_planner_constructions.py` reads each row's example.
+stands where it stands; `tests/planners/test_planner_constructions.py` reads each row's example.
 
 To add one: write the function, put its row where its `why` holds, add its example.
 """

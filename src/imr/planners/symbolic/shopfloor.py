@@ -1,7 +1,7 @@
 """Constructions of shop-floor writing, beside the grammar of `parse` and `clauses`.
 
 Each construction is a method below, named in this table, with its tests in
-tests/test_planner_shopfloor.py:
+tests/planners/test_planner_shopfloor.py:
 
 | construction       | example                                       | reads as                  |
 |--------------------|-----------------------------------------------|---------------------------|

@@ -80,7 +80,7 @@ def test_every_device_and_camera_variant_is_exercised() -> None:
     """Every camera node of the process tree lies on some task's branch: both cameras,
     both grippers, both assembly tools, every operation type. (The paper's cells all have
     cameras; the taught-point branches are exercised by the camera-less example and by
-    tests/test_perception.py.)"""
+    tests/skills/test_perception.py.)"""
     camera = {n.index for n in default_tree().nodes if "taught_" not in n.condition}
     assert _branches(DATASET) == camera
 

@@ -215,7 +215,7 @@ def test_serve_refuses_a_remote_address_unless_asked() -> None:
 # -- the page in a real browser ------------------------------------------------------------
 
 # The README's screenshot: taken by the browser test below. Refresh it with
-# `IMR_REFRESH_SCREENSHOT=1 .venv/bin/pytest tests/test_serve.py -k page_runs`; otherwise
+# `IMR_REFRESH_SCREENSHOT=1 .venv/bin/pytest tests/serve/test_serve.py -k page_runs`; otherwise
 # the test writes its screenshot to a temporary directory and checks that one.
 SCREENSHOT = ROOT / "docs" / "serve.png"
 
