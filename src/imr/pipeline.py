@@ -224,20 +224,25 @@ def run(
     return result
 
 
-def _check_schedulable(scene: Scene, plan: TaskPlan, opts: RunOptions) -> None:
+def _check_schedulable(
+    scene: Scene, plan: TaskPlan, opts: RunOptions
+) -> tuple[DisjunctiveGraph, dict[str, SolveResult]]:
     """A plan the planner routed is accepted only if some order of its operations fits
     the machines' capacities: parts that must pass through one-place machines can block
     each other in every order, which no per-workpiece check sees. Any schedule proves
     the plan can be done, so FIFO and the dispatching rules answer first (milliseconds);
     only when all of them get stuck does CP-SAT decide it (a plan it cannot decide in
-    2 s goes on)."""
+    2 s goes on). Returns G and the heuristics' results, which the graph and schedule
+    stages reuse (both are deterministic), so nothing is built or solved twice."""
     graph = build_graph(scene, plan)
+    tried: dict[str, SolveResult] = {}
     for heuristic in ("fifo", "dispatch"):
-        if solve(graph, heuristic).schedule is not None:
-            return
+        tried[heuristic] = solve(graph, heuristic)
+        if tried[heuristic].schedule is not None:
+            return graph, tried
     verdict = solve(graph, "cpsat", SolverOptions(2.0, 1))
     if verdict.status is not SolveStatus.INFEASIBLE:
-        return
+        return graph, tried
     tight = [m.id for m in scene.machines if m.capacity is not None
              and any(op.machine_2 == m.id for op in plan.operations)]  # fmt: skip
     where = ", ".join(f"'{m}'" for m in tight) or "the machines"
@@ -251,12 +256,16 @@ def _check_schedulable(scene: Scene, plan: TaskPlan, opts: RunOptions) -> None:
     raise InstructionError(message)
 
 
-def _schedule(graph: DisjunctiveGraph, opts: RunOptions) -> tuple[SolveResult, str | None]:
-    """The chosen solver's schedule. A heuristic can get stuck on a plan that has a
-    schedule (FIFO moves a part into the one place another part must pass through); then,
-    with `fallback`, CP-SAT searches, and either finds one or proves there is none."""
+def _schedule(
+    graph: DisjunctiveGraph, opts: RunOptions, tried: dict[str, SolveResult] | None = None
+) -> tuple[SolveResult, str | None]:
+    """The chosen solver's schedule (`tried`: results the check already has). A heuristic
+    can get stuck on a plan that has a schedule (FIFO moves a part into the one place
+    another part must pass through); then, with `fallback`, CP-SAT searches, and either
+    finds one or proves there is none."""
     limits = SolverOptions(opts.time_limit, opts.workers)
-    solved = solve(graph, opts.solver, limits)
+    known = (tried or {}).get(opts.solver)
+    solved = known if known is not None else solve(graph, opts.solver, limits)
     if solved.schedule is not None or solved.status is not SolveStatus.UNKNOWN:
         return solved, None
     if not opts.fallback or opts.solver == "cpsat":
@@ -275,13 +284,15 @@ def _run_stages(result: RunResult, progress: Progress | None, warm: Warm | None 
         else:
             planner = get_planner(opts.planner, opts.llm, opts.repair_rounds)
             result.planned = planner.plan(scene, instruction)
+    checked: tuple[DisjunctiveGraph, dict[str, SolveResult]] | None = None
     if result.planned.flexible:
         with _stage(result, "check", None, part_of="plan"):
-            _check_schedulable(scene, result.planned.plan, opts)
+            checked = _check_schedulable(scene, result.planned.plan, opts)
     with _stage(result, "graph", progress):
-        result.graph = build_graph(scene, result.planned.plan)
+        result.graph = checked[0] if checked else build_graph(scene, result.planned.plan)
     with _stage(result, "schedule", progress):
-        result.solved, result.schedule_note = _schedule(result.graph, opts)
+        tried = checked[1] if checked else None
+        result.solved, result.schedule_note = _schedule(result.graph, opts, tried)
         if result.solved.schedule is None:
             raise NoScheduleError(
                 f"no schedule for the plan ({result.solved.status.value}): {result.solved.message}"
