@@ -20,6 +20,7 @@ from imr.errors import InputError
 from imr.goals.compile import compile_goals
 from imr.goals.models import GoalSpec
 from imr.plan.models import Operation, Precedence, TaskPlan
+from imr.planners import PLANNERS
 from imr.scene import Scene, parse_scene
 from imr.vocabulary import OperationType
 from tests.conftest import ROOT
@@ -178,7 +179,7 @@ def test_cli_runs_the_tier(tmp_path: Path) -> None:
 def test_cli_names_the_planners_when_a_method_is_not_one() -> None:
     result = CliRunner().invoke(app, ["bench", "--tier", "paraphrase", "--method", "oracle"])
     assert result.exit_code == 1
-    assert "choose from auto, goal, imr, symbolic" in result.output
+    assert f"choose from {', '.join(sorted(PLANNERS))}" in result.output  # a new one joins
 
 
 def test_a_base_sent_on_to_where_its_part_is_joined_passes_the_grader() -> None:

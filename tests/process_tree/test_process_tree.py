@@ -182,7 +182,8 @@ def test_cli_validate_show_and_dot(tmp_path: Path) -> None:
     from typer.testing import CliRunner
 
     runner = CliRunner()
-    assert "22 nodes" in runner.invoke(app, ["tree", "validate"]).stdout
+    nodes = len(default_tree().nodes)  # a new branch adds nodes
+    assert f"{nodes} nodes" in runner.invoke(app, ["tree", "validate"]).stdout
     dot = tmp_path / "t.dot"
     shown = runner.invoke(app, ["tree", "show", "--snippets", "--dot", str(dot)])
     assert shown.exit_code == 0 and "Node 16" in shown.stdout and "polish_along" in shown.stdout
