@@ -31,8 +31,8 @@ from benchmarks.common import (
     result_record,
     write_outputs,
 )
+from imr.graph.jobshop import load_jssp
 from imr.graph.model import DisjunctiveGraph
-from imr.jobshop import load_jssp
 from imr.solvers import SolverOptions, SolveStatus, solve
 
 DATA = HERE / "data" / "jssp"

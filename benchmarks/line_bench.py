@@ -31,9 +31,9 @@ from benchmarks.common import (
     result_record,
     write_outputs,
 )
-from imr.checker import check_schedule
-from imr.generate import line_with_operations
+from imr.examples.generate import line_with_operations
 from imr.graph.build import build_graph, unallocate
+from imr.graph.checker import check_schedule
 from imr.graph.model import DisjunctiveGraph
 from imr.solvers import SolveResult, SolverOptions, solve
 from imr.solvers.cpsat import CpSatSolver

@@ -40,10 +40,10 @@ from benchmarks.common import (
     ratio_gap,
     write_outputs,
 )
-from imr.checker import check_schedule
+from imr.graph.checker import check_schedule
+from imr.graph.jobshop import load_fjsp, load_jssp, parse_jssp
 from imr.graph.model import SOURCE, TERMINAL, DisjunctiveGraph
-from imr.jobshop import load_fjsp, load_jssp, parse_jssp
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 from imr.solvers import SolverOptions, SolveStatus, solve
 
 JSSP_DATA = HERE / "data" / "jssp"

@@ -20,10 +20,10 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.common import HERE, RESULTS, machine_info, md_table, measured_on, write_outputs
-from imr.generate import line_with_operations
+from imr.examples.generate import line_with_operations
 from imr.graph.build import build_graph, unallocate
+from imr.graph.jobshop import load_fjsp, load_jssp
 from imr.graph.model import DisjunctiveGraph
-from imr.jobshop import load_fjsp, load_jssp
 from imr.solvers import SolverOptions, solve
 from imr.solvers.bounds import lower_bound
 

@@ -31,7 +31,7 @@ from benchmarks.common import (
     result_record,
     write_outputs,
 )
-from imr.generate import line_with_operations
+from imr.examples.generate import line_with_operations
 from imr.graph.build import build_graph, unallocate
 from imr.graph.model import DisjunctiveGraph
 from imr.solvers import SolverOptions, solve

@@ -8,7 +8,7 @@ stage that grows faster than the cell shows up as a fitted exponent. Two kinds o
 - **polishing**: the bundled polishing cell with N parts on the pallet, planned by the
   symbolic planner from its own instruction ("Polish all workpieces and place them on
   the conveyor belt.");
-- **line**: a generated 3-station line with N parts (`imr.generate.generate_line`),
+- **line**: a generated 3-station line with N parts (`imr.examples.generate.generate_line`),
   planned through goals (each part's processes on its stations, then its destination), as
   `imr run --goals` does.
 
@@ -34,7 +34,7 @@ from typing import Any
 
 from benchmarks.common import RESULTS, machine_info, md_table, measured_on, write_outputs
 from imr import examples
-from imr.generate import LineSpec, generate_line
+from imr.examples.generate import LineSpec, generate_line
 from imr.goals import GoalSpec
 from imr.pipeline import RunOptions, RunResult, run
 from imr.report.run_files import write_run

@@ -36,20 +36,18 @@ class Layer:
 #: Bottom to top. Data flows up: scene -> goals -> plan -> graph -> schedule -> program ->
 #: execution -> metrics.
 LAYERS: tuple[Layer, ...] = (
-    Layer("core", "errors, file I/O, JSON reading, the shop-floor vocabulary, schedules "
-          "as data, the LLM client, the sandbox",
-          ("errors", "files", "jsonio", "vocabulary", "schedules", "llm", "sandbox")),
-    Layer("model", "what a cell is and what is asked of it: scene, goals, plan, timing, "
-          "the simulated world, example cells and generated ones",
-          ("scene", "goals", "plan", "timing", "simulator", "examples", "program_examples",
-           "generate")),
-    Layer("reading and graphs", "instructions read into plans; the disjunctive graph and "
-          "its checker; the atomic skills",
-          ("planners", "graph", "checker", "jobshop", "skills")),
+    Layer("core", "errors, file I/O, JSON reading, the LLM client, the sandbox",
+          ("errors", "files", "jsonio", "llm", "sandbox")),
+    Layer("model", "what a cell is and what is asked of it: the scene (with the shop-floor "
+          "vocabulary), goals, plan, the simulated world, example cells and generated ones",
+          ("scene", "goals", "plan", "simulator", "examples", "program_examples")),
+    Layer("reading and graphs", "instructions read into plans; the disjunctive graph with "
+          "timing, schedules, the checker and job-shop instances; the atomic skills",
+          ("planners", "graph", "skills")),
     Layer("scheduling and the process tree", "solvers over G; the operation process tree",
           ("solvers", "process_tree")),
-    Layer("execution", "running a program in the sandbox along F; fault records",
-          ("execution", "fault_record")),
+    Layer("execution", "running a program in the sandbox along F, and its fault records",
+          ("execution",)),
     Layer("programs", "program generation from the tree, deterministic or by a model",
           ("programs",)),
     Layer("pipeline", "the whole job, stage by stage", ("pipeline",)),
@@ -59,13 +57,26 @@ LAYERS: tuple[Layer, ...] = (
     Layer("entry points", "the command line and the package itself", ("cli", "imr")),
 )  # fmt: skip
 
+#: Modules that moved into a package, kept at their old path for one release: each only
+#: re-exports its new home, and counts as part of it.
+MOVED: dict[str, str] = {
+    "checker": "graph",
+    "jobshop": "graph",
+    "timing": "graph",
+    "schedules": "graph",
+    "vocabulary": "scene",
+    "fault_record": "execution",
+    "generate": "examples",
+}
+
 Edges = dict[tuple[str, str], list[str]]  # (from part, to part) -> "module -> module"
 
 
 def part_of(module: str) -> str:
-    """`imr.graph.build` -> `graph`; `imr` -> `imr`."""
+    """`imr.graph.build` -> `graph`; `imr` -> `imr`; a moved module -> its new home."""
     pieces = module.split(".")
-    return pieces[1] if len(pieces) > 1 else "imr"
+    part = pieces[1] if len(pieces) > 1 else "imr"
+    return MOVED.get(part, part)
 
 
 def _module(path: Path, root: Path) -> str:
@@ -175,6 +186,8 @@ def table(edges: Edges, layers: tuple[Layer, ...] = LAYERS) -> str:
         parts = ", ".join(f"`{p}`" for p in layer.parts)
         below = ", ".join(str(j) for j in sorted(uses[i], reverse=True)) or "none"
         rows.append(f"| {i}. {layer.name} | {parts} | {layer.what} | {below} |")
+    moved = ", ".join(f"`imr.{old}` (now in `imr.{new}`)" for old, new in MOVED.items())
+    rows += ["", f"Old paths kept for one release, each only re-exporting its new home: {moved}."]
     return "\n".join(rows)
 
 

@@ -11,8 +11,8 @@ from imr.goals import GoalSpec
 from imr.pipeline import RunOptions, RunResult, run
 from imr.resume import original_goal_problems, resume_from
 from imr.scene import Scene
+from imr.scene.vocabulary import OperationType
 from imr.simulator.faults import DROPPED, PERCEPTION, PROCESSING, FaultAt, FaultKind, FaultPlan
-from imr.vocabulary import OperationType
 
 FAST = RunOptions(time_limit=5.0, workers=1)
 

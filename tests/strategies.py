@@ -13,12 +13,12 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from imr.checker import check_schedule
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.build import allocate
+from imr.graph.checker import check_schedule
+from imr.graph.schedules import Schedule, Slot
 from imr.plan import TaskPlan, capable_robots, check_plan
 from imr.scene import Scene, check_scene
-from imr.schedules import Schedule, Slot
 
 MACHINES = ["Pallet", "Table A", "Table B", "Belt"]
 PROCESS = {"Table A": "polish", "Table B": "weld"}

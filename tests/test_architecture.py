@@ -8,6 +8,7 @@ from pathlib import Path
 from tests.architecture import (
     DOC,
     LAYERS,
+    MOVED,
     PACKAGE,
     ROOT,
     generated,
@@ -26,7 +27,7 @@ def test_no_import_runs_up_the_layers_or_closes_a_loop() -> None:
 
 
 def test_every_part_of_the_package_has_its_layer() -> None:
-    modules = {p.stem for p in PACKAGE.glob("*.py") if p.stem != "__init__"}
+    modules = {p.stem for p in PACKAGE.glob("*.py") if p.stem != "__init__"} - set(MOVED)
     packages = {p.parent.name for p in PACKAGE.glob("*/__init__.py")}
     parts = modules | packages | {"imr"}
     assert parts - set(layer_of()) == set()
@@ -89,4 +90,5 @@ def test_the_tests_mirror_the_package() -> None:
             assert (folder / "__init__.py").is_file(), f"tests/{folder.name}/__init__.py"
     for path in tests.glob("test_*.py"):
         name = path.stem.removeprefix("test_")
-        assert (PACKAGE / f"{name}.py").is_file() or name in WHOLE_PROJECT, path.name
+        home = (PACKAGE / f"{name}.py").is_file() and name not in MOVED
+        assert home or name in WHOLE_PROJECT, path.name

@@ -24,14 +24,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from imr.errors import UserError
+from imr.execution.fault_record import RunFolderError, check_fault_file
 from imr.execution.result import ExecutionResult, FaultRecord
-from imr.fault_record import RunFolderError, check_fault_file
 from imr.goals import GoalSpec
 from imr.goals.models import WorkpieceGoal
 from imr.jsonio import read_json
 from imr.scene.models import Scene
+from imr.scene.vocabulary import RESULT_STATE, OperationType, ProcessState
 from imr.simulator.faults import DROPPED
-from imr.vocabulary import RESULT_STATE, OperationType, ProcessState
 
 if TYPE_CHECKING:
     from imr.pipeline import RunOptions, RunResult

@@ -37,9 +37,9 @@ from imr.bench.methods.fewshot import load_fewshot
 from imr.bench.methods.prompting import method_prompts
 from imr.bench.methods.staged import order_schedule, order_starts, with_timing
 from imr.bench.runner import TaskRecord, run_one
-from imr.checker import check_schedule
 from imr.cli import app
 from imr.graph import build_graph
+from imr.graph.checker import check_schedule
 from imr.llm import LLMConfig
 from imr.plan.models import Operation, TaskPlan
 from imr.plan.validate import check_plan

@@ -22,7 +22,7 @@ from imr.goals.models import GoalSpec
 from imr.plan.models import Operation, Precedence, TaskPlan
 from imr.planners import PLANNERS
 from imr.scene import Scene, parse_scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 from tests.conftest import ROOT
 from tests.strategies import random_cells
 

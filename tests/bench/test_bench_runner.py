@@ -18,7 +18,7 @@ from imr.cli import app
 from imr.execution import execute
 from imr.graph import build_graph
 from imr.graph.schedule_graph import orient
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 from tests.conftest import DATA, ROOT
 
 MINI = DATA / "bench"

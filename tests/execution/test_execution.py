@@ -20,18 +20,18 @@ import pytest
 from typer.testing import CliRunner
 
 from imr import examples
-from imr.checker import check_schedule
 from imr.cli import app
 from imr.execution import ErrorKind, ExecutionResult, execute
 from imr.graph import DisjunctiveGraph, build_graph
+from imr.graph.checker import check_schedule
 from imr.graph.schedule_graph import ScheduleGraph, orient
+from imr.graph.schedules import Schedule, Slot
 from imr.plan import TaskPlan, load_plan
 from imr.sandbox import check_program
 from imr.scene import Scene, load_scene
-from imr.schedules import Schedule, Slot
+from imr.scene.vocabulary import OperationType
 from imr.skills import SKILLS
 from imr.solvers import solve
-from imr.vocabulary import OperationType
 from tests.conftest import DATA
 
 ROOT = DATA.parent.parent

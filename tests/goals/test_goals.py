@@ -24,7 +24,7 @@ from imr.plan.models import TaskPlan
 from imr.plan.validate import check_plan
 from imr.planners.symbolic import SymbolicPlanner
 from imr.scene import Scene, load_scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 from tests.strategies import goal_cells
 
 POLISHING = load_scene(example_file("polishing", "scene.json"))

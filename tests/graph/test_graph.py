@@ -9,14 +9,14 @@ import networkx as nx
 import pytest
 from hypothesis import given, settings
 
-from imr.checker import check_schedule
 from imr.examples import example_file
 from imr.graph import SOURCE, TERMINAL, ArcKind, DisjunctiveGraph, build_graph, unallocate
+from imr.graph.checker import check_schedule
 from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot
 from imr.graph.schedule_graph import left_shift, orient
+from imr.graph.schedules import Schedule, Slot
 from imr.plan import TaskPlan, load_plan
 from imr.scene import Scene, load_scene
-from imr.schedules import Schedule, Slot
 from imr.solvers import solve
 from tests.strategies import graphs
 

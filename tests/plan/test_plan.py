@@ -18,10 +18,10 @@ from hypothesis import strategies as st
 
 from imr import examples
 from imr.errors import PlanError
-from imr.generate import LineSpec, generate_line
+from imr.examples.generate import LineSpec, generate_line
 from imr.plan import TaskPlan, capable_robots, load_plan, parse_plan, why_robot_cannot
 from imr.scene import Scene, load_scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 from tests.conftest import DATA
 
 ROOT = DATA.parent.parent

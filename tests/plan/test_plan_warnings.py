@@ -14,7 +14,7 @@ from imr.errors import ImrError
 from imr.goals import compile_goals, parse_goals
 from imr.plan.warnings import scene_warnings
 from imr.scene import Scene, load_scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 from tests.conftest import ROOT
 from tests.strategies import random_cells
 

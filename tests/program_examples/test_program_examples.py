@@ -41,8 +41,8 @@ from imr.program_examples import (
 )
 from imr.programs.render import parse_program
 from imr.scene.checks import check_scene
+from imr.scene.vocabulary import Device, OperationType
 from imr.solvers import solve
-from imr.vocabulary import Device, OperationType
 
 EXAMPLES: dict[str, ProgramExample] = {e.name: e for e in load_examples()}
 NAMES = sorted(EXAMPLES)

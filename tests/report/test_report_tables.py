@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from imr.cli import app
 from imr.examples import example_file
-from imr.generate import line_with_operations
+from imr.examples.generate import line_with_operations
 from imr.graph import build_graph
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.plan import TaskPlan, load_plan

@@ -21,7 +21,7 @@ from imr import examples
 from imr.errors import Problem, SceneError
 from imr.scene import Scene, check_scene, load_scene, parse_scene
 from imr.scene.models import Machine, Robot, Workpiece
-from imr.vocabulary import UNLIMITED_BY_DEFAULT, MachineKind
+from imr.scene.vocabulary import UNLIMITED_BY_DEFAULT, MachineKind
 from tests.conftest import DATA
 
 ROOT = DATA.parent.parent

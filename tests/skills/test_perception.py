@@ -19,10 +19,10 @@ from imr.process_tree import default_tree
 from imr.process_tree.conditions import Context
 from imr.process_tree.select import choose_branch
 from imr.scene import Scene, check_scene
+from imr.scene.vocabulary import REQUIRED_DEVICES, Device, OperationType
 from imr.simulator.world import SkillError, World
 from imr.skills.perception import taught_path, taught_point
 from imr.solvers import SolverOptions, solve
-from imr.vocabulary import REQUIRED_DEVICES, Device, OperationType
 
 DEVICES = [d.value for d in Device]
 

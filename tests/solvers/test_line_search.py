@@ -10,9 +10,9 @@ import time
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from imr.checker import check_schedule
-from imr.generate import LineSpec, generate_line, line_with_operations
+from imr.examples.generate import LineSpec, generate_line, line_with_operations
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
+from imr.graph.checker import check_schedule
 from imr.solvers import SolverOptions, SolveStatus, solve
 from imr.solvers.bounds import lower_bound
 from imr.solvers.cpsat import CpSatSolver
@@ -20,8 +20,8 @@ from imr.solvers.dispatch import best_heuristic
 from imr.solvers.line_bound import blocking_bound, bottleneck
 from imr.solvers.linesearch import iterated_greedy, line_search, starts_of
 from imr.solvers.permutation import Decoder
+from tests.graph.test_timing import zoned_graphs
 from tests.strategies import graphs
-from tests.test_timing import zoned_graphs
 
 PROPERTY = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

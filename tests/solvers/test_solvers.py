@@ -10,9 +10,9 @@ from imr.errors import UnknownNameError
 from imr.examples import example_file
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.schedule_graph import orient
+from imr.graph.schedules import robot_timeline
 from imr.plan import load_plan
 from imr.scene import load_scene
-from imr.schedules import robot_timeline
 from imr.solvers import SOLVERS, SolverOptions, SolveStatus, get_solver, solve
 from tests.strategies import brute_force_optimum, graphs
 
@@ -129,7 +129,7 @@ def test_each_solver_has_a_name_matching_its_registry_key() -> None:
 
 
 def test_cpsat_keeps_the_fifo_schedule_when_it_runs_out_of_time() -> None:
-    from imr.generate import line_with_operations
+    from imr.examples.generate import line_with_operations
 
     scene, plan = line_with_operations(1000, stations=24)
     result = solve(build_graph(scene, plan), "cpsat", SolverOptions(time_limit=0.01, workers=1))

@@ -9,11 +9,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from imr.checker import check_schedule
-from imr.generate import line_with_operations
+from imr.examples.generate import line_with_operations
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
+from imr.graph.checker import check_schedule
 from imr.graph.schedule_graph import left_shift, orient
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 from imr.solvers import SolverOptions, solve
 from imr.solvers.bounds import heads_and_tails, jackson_preemptive, lower_bound
 from imr.solvers.dispatch import Rule, priority, run_rule, sample_mwkr

@@ -15,8 +15,8 @@ from imr.cli.core import EXIT_NO_SCHEDULE, app, err, friendly, out
 from imr.errors import UserError
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.export import graph_to_dot, graph_to_json, schedule_graph_to_dot, schedule_rows
+from imr.graph.jobshop import load_jssp
 from imr.graph.schedule_graph import ScheduleGraph, orient
-from imr.jobshop import load_jssp
 from imr.plan import load_plan
 from imr.report.tables import operations_table, schedule_view, summary_line
 from imr.scene import Scene, load_scene

@@ -11,7 +11,7 @@ from imr.errors import Problem
 from imr.goals.models import GoalSpec, WorkpieceGoal
 from imr.goals.text import listing, names
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 

@@ -28,7 +28,7 @@ from imr.plan.effects import plan_effects
 from imr.plan.models import Operation, Precedence, TaskPlan
 from imr.plan.validate import check_plan
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 T = OperationType.TRANSPORT
 

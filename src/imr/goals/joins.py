@@ -7,7 +7,7 @@ from imr.errors import InstructionError
 from imr.goals.intents import Intent
 from imr.goals.text import listing, names
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 def related(scene: Scene, wp: str) -> set[str]:

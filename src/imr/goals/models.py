@@ -18,7 +18,7 @@ from typing import Any
 from pydantic import Field, field_validator, model_validator
 
 from imr.scene.models import Id, Strict
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 class ProcessGoal(Strict):

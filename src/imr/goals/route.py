@@ -21,7 +21,7 @@ from imr.goals.joins import check_capacity, joined, related
 from imr.goals.paths import MachineGraph, able, probe, why_nobody
 from imr.goals.text import listing, names
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 T, W, A = OperationType.TRANSPORT, OperationType.WELD, OperationType.ASSEMBLE
 

@@ -11,7 +11,7 @@ from typing import Any
 
 from imr.goals.models import GoalSpec
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 
 def goals_schema(scene: Scene | None = None, for_model: bool = False) -> dict[str, Any]:

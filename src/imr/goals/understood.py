@@ -16,7 +16,7 @@ from collections.abc import Collection
 from imr.goals.models import GoalSpec, ProcessGoal, WorkpieceGoal
 from imr.plan.models import Operation, TaskPlan
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 _JOINS = (OperationType.WELD, OperationType.ASSEMBLE)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from imr.goals.models import GoalSpec, WorkpieceGoal
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 _JOINS = (OperationType.WELD, OperationType.ASSEMBLE)
 

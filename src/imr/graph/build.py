@@ -26,14 +26,14 @@ from imr.graph.model import (
     Stay,
     touched_zones,
 )
+from imr.graph.timing import durations
 from imr.plan.capability import capable_robots
 from imr.plan.models import TaskPlan
 from imr.scene.models import Scene
-from imr.timing import durations
 
 
 def nodes(scene: Scene, plan: TaskPlan) -> tuple[Node, ...]:
-    """The vertices, with durations from the scene when it is timed (`imr.timing`) and
+    """The vertices, with durations from the scene when it is timed (`imr.graph.timing`) and
     the plan does not give its own."""
     robot_of = plan.robot_of
     found = []

@@ -148,7 +148,7 @@ class DisjunctiveGraph:
     stays: tuple[Stay, ...] = ()
     name: str = ""
     zone_edges: Sequence[Arc] = ()  # D_Z: operations that reach into one zone
-    time_unit: str = "step"  # "s" when the scene gives times (imr.timing)
+    time_unit: str = "step"  # "s" when the scene gives times (imr.graph.timing)
 
     def zones_of(self, node: Node) -> tuple[str, ...]:
         if not self.resources.zones:

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 from imr.errors import InternalError
 from imr.graph.build import allocate
 from imr.graph.model import SOURCE, TERMINAL, Arc, ArcKind, DisjunctiveGraph
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 
 if TYPE_CHECKING:
     import networkx as nx

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from imr.plan.models import Operation
 from imr.scene.models import Machine, Robot, Scene
-from imr.vocabulary import REQUIRED_DEVICES, Device, OperationType
+from imr.scene.vocabulary import REQUIRED_DEVICES, Device, OperationType
 
 
 def why_robot_cannot(robot: Robot, op: Operation, scene: Scene) -> str | None:

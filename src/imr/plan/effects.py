@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from imr.plan.models import TaskPlan
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 
 def plan_effects(scene: Scene, plan: TaskPlan) -> list[str]:

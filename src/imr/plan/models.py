@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from imr.scene.models import Id, Strict
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 class Operation(Strict):

@@ -13,7 +13,7 @@ from imr.errors import Problem
 from imr.plan.capability import capable_robots, why_robot_cannot
 from imr.plan.models import Operation, TaskPlan
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 def _operation_problems(scene: Scene, plan: TaskPlan) -> Iterable[Problem]:

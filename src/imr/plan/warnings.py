@@ -13,7 +13,7 @@ from imr.errors import Problem
 from imr.plan.capability import why_robot_cannot
 from imr.plan.models import Operation
 from imr.scene.models import Scene
-from imr.vocabulary import REQUIRED_DEVICES, OperationType
+from imr.scene.vocabulary import REQUIRED_DEVICES, OperationType
 
 T = OperationType.TRANSPORT
 

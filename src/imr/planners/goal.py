@@ -20,7 +20,7 @@ from imr.llm.prompts import render_prompt
 from imr.planners.base import PlanResult
 from imr.planners.repair import ask_with_repairs
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE
+from imr.scene.vocabulary import RESULT_STATE
 
 PROMPTS = "imr.planners"
 

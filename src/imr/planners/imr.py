@@ -21,7 +21,7 @@ from imr.plan.validate import check_plan
 from imr.planners.base import PlanResult
 from imr.planners.repair import ask_with_repairs
 from imr.scene.models import Scene
-from imr.vocabulary import REQUIRED_DEVICES
+from imr.scene.vocabulary import REQUIRED_DEVICES
 
 PROMPTS = "imr.planners"
 

@@ -26,7 +26,7 @@ from imr.goals.wording import wording
 from imr.plan.models import TaskPlan
 from imr.planners.tolerant import Evidence, TolerantReader
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 MAX_READINGS = 3
 

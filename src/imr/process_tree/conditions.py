@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from imr.scene.models import Machine, Robot, Workpiece
-from imr.vocabulary import RESULT_STATE, Device
+from imr.scene.vocabulary import RESULT_STATE, Device
 
 
 class ConditionError(ValueError):

@@ -16,7 +16,7 @@ from typing import Literal
 from pydantic import Field, field_validator
 
 from imr.scene.models import Strict
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 GENERAL = "general"
 NodeType = Literal["general", "transport", "polish", "weld", "bevel", "assemble"]

@@ -16,8 +16,8 @@ from imr.errors import Problem
 from imr.process_tree.conditions import ConditionError, parse_condition
 from imr.process_tree.model import ProcessTree, TreeNode
 from imr.sandbox.static import check_program, parse_source
+from imr.scene.vocabulary import OperationType
 from imr.skills import SKILLS
-from imr.vocabulary import OperationType
 
 
 def _node(n: TreeNode) -> str:

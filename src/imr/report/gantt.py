@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 from imr.errors import UserError
 from imr.files import folder, write_with
 from imr.graph.model import DisjunctiveGraph
-from imr.schedules import Schedule
+from imr.graph.schedules import Schedule
 
 matplotlib.rcParams["text.parse_math"] = False  # names are text: "$" is a dollar sign
 

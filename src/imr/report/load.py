@@ -13,8 +13,8 @@ from pydantic import ValidationError
 
 from imr.graph.model import Arc, ArcKind, DisjunctiveGraph, Node, Resources
 from imr.graph.schedule_graph import ScheduleGraph
+from imr.graph.schedules import Cell, Schedule, Slot, robot_timeline
 from imr.scene.models import Scene
-from imr.schedules import Cell, Schedule, Slot, robot_timeline
 
 RUN_FILES = (
     "summary.json",
@@ -130,7 +130,7 @@ class RunFiles:
             return None
 
     def timeline(self) -> dict[str, list[Cell]] | None:
-        """The paper's execution panel by robot (`imr.schedules.robot_timeline`)."""
+        """The paper's execution panel by robot (`imr.graph.schedules.robot_timeline`)."""
         if not self.slots:
             return None
         f = self.schedule_graph()

@@ -6,13 +6,13 @@ from __future__ import annotations
 import itertools
 from typing import Any
 
+from imr.graph.schedules import FINISH, WAIT
 from imr.report.htmlkit import esc, facts, missing, section, table
 from imr.report.layout import too_large_to_draw
 from imr.report.load import RunFiles
 from imr.report.outcome import first_error, span_words
 from imr.report.svg_cell import CellDrawing
 from imr.report.svg_graphs import gantt_svg, graph_svg, legend
-from imr.schedules import FINISH, WAIT
 
 
 def cell_section(files: RunFiles, drawing: CellDrawing | None) -> str:

@@ -13,9 +13,9 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any
 
+from imr.graph.schedules import Slot
 from imr.report.load import RunFiles
-from imr.schedules import Slot
-from imr.vocabulary import RESULT_STATE, OperationType, ProcessState
+from imr.scene.vocabulary import RESULT_STATE, OperationType, ProcessState
 
 ROBOT = "robot:"
 _QUOTED = r"""(?:'(?P<sq>(?:[^'\\]|\\.)*)'|"(?P<dq>(?:[^"\\]|\\.)*)")"""

@@ -9,7 +9,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from imr.graph.schedule_graph import ScheduleGraph
-from imr.schedules import FINISH, WAIT, Cell, Slot, robot_timeline
+from imr.graph.schedules import FINISH, WAIT, Cell, Slot, robot_timeline
 from imr.solvers.base import SolveResult
 
 # Each column costs its padding (one space either side) and one border; the table one

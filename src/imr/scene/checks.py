@@ -7,7 +7,7 @@ from collections.abc import Iterable, Sequence
 
 from imr.errors import Problem
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 def _duplicates(section: str, ids: Sequence[str]) -> Iterable[Problem]:

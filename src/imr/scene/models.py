@@ -19,7 +19,7 @@ from pydantic import (
     model_validator,
 )
 
-from imr.vocabulary import (
+from imr.scene.vocabulary import (
     UNLIMITED_BY_DEFAULT,
     Device,
     MachineKind,

@@ -15,10 +15,10 @@ from __future__ import annotations
 from typing import Any
 
 from imr.scene.models import Machine, Robot
+from imr.scene.vocabulary import Device, OperationType
 from imr.simulator.values import Image, Place
 from imr.simulator.world import RobotState, SkillError, World
 from imr.skills.common import machine_arg, must_reach, robot_arg, workpiece_on
-from imr.vocabulary import Device, OperationType
 
 CAMERAS = ("camera", "handheld_camera", "mounted_camera")
 GRIPPERS = (Device.MAGNETIC_GRIPPER.value, Device.VACUUM_GRIPPER.value)

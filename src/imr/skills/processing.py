@@ -6,10 +6,10 @@ from __future__ import annotations
 
 from typing import Any
 
+from imr.scene.vocabulary import RESULT_STATE, Device, OperationType
 from imr.simulator.values import Target
 from imr.simulator.world import ConflictError, SkillError, World
 from imr.skills.common import robot_arg, typed_arg, workpiece_on
-from imr.vocabulary import RESULT_STATE, Device, OperationType
 
 
 def _process(

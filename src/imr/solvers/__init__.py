@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from imr.checker import check_schedule
 from imr.errors import ScheduleCheckError, UnknownNameError
+from imr.graph.checker import check_schedule
 from imr.graph.model import DisjunctiveGraph
 from imr.solvers.base import Solver, SolveResult, SolverOptions, SolveStatus
 from imr.solvers.dispatch import BestRuleSolver, DispatchSolver, Rule

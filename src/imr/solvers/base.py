@@ -7,7 +7,7 @@ from enum import StrEnum
 from typing import Any, Protocol
 
 from imr.graph.model import DisjunctiveGraph
-from imr.schedules import Schedule
+from imr.graph.schedules import Schedule
 
 
 class SolveStatus(StrEnum):

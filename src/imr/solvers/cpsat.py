@@ -25,7 +25,7 @@ from ortools.sat.python import cp_model
 
 from imr.graph.model import SOURCE, TERMINAL, DisjunctiveGraph
 from imr.graph.schedule_graph import left_shift
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolverOptions, SolveStatus
 from imr.solvers.bounds import heads, lower_bound, tails
 from imr.solvers.dispatch import best_heuristic, sample_mwkr

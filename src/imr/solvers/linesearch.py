@@ -41,7 +41,7 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
 from imr.graph.model import DisjunctiveGraph
-from imr.schedules import Schedule
+from imr.graph.schedules import Schedule
 from imr.solvers.line_bound import bottleneck
 from imr.solvers.listing import Priority, list_schedule
 from imr.solvers.permutation import Decoder

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from imr.graph.model import DisjunctiveGraph, Node
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 from imr.solvers.base import SolveResult, SolveStatus
 from imr.solvers.bounds import lower_bound
 

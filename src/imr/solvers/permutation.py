@@ -29,7 +29,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 
 from imr.graph.model import DisjunctiveGraph
-from imr.schedules import Schedule, Slot
+from imr.graph.schedules import Schedule, Slot
 from imr.solvers.bounds import operation_order
 
 

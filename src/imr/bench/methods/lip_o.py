@@ -49,12 +49,12 @@ from imr.bench.methods.staged import (
     scene_json,
     with_timing,
 )
+from imr.graph.schedules import Schedule, Slot
 from imr.llm import LLM, Message
 from imr.llm.prompts import render_prompt
 from imr.plan.capability import capable_robots
 from imr.plan.models import Allocation, Operation, TaskPlan
 from imr.scene.models import Scene, Strict
-from imr.schedules import Schedule, Slot
 
 TIME_LIMIT = 10.0  # seconds for the LP
 

@@ -6,7 +6,7 @@ An order is a list of steps, each a set of operations run in parallel; a step st
 every operation of the step before has finished, so an operation of step k starts at the
 sum of the longest durations of steps 1..k-1. A dependency graph is scheduled as given:
 each operation starts as soon as all its dependencies have finished. Either schedule goes
-through `imr.checker.check_schedule` like any solver's, with the plan it belongs to; an
+through `imr.graph.checker.check_schedule` like any solver's, with the plan it belongs to; an
 infeasible one scores SE = 0 and the first broken constraint is `details["violation"]`.
 The program is then still generated and run, in the simulator, in that schedule's order
 (the schedule graph F, which `orient` builds from any schedule), unless F has a cycle or
@@ -30,11 +30,12 @@ import networkx as nx
 from pydantic import BaseModel, Field, ValidationError
 
 from imr.bench.methods.base import MethodRun
-from imr.checker import check_schedule
 from imr.errors import ImrError, InternalError, ModelError
 from imr.execution import ExecutionResult, execute
 from imr.graph import build_graph
+from imr.graph.checker import check_schedule
 from imr.graph.schedule_graph import ScheduleGraph, orient
+from imr.graph.schedules import Schedule, Slot
 from imr.jsonio import problems_from_validation
 from imr.llm import LLM, Message, ParseError, extract_json
 from imr.llm.prompts import render_prompt
@@ -47,9 +48,8 @@ from imr.programs.generators import GenerationInputs, generate
 from imr.programs.llm_generator import PROMPTS as PROGRAM_PROMPTS
 from imr.programs.llm_generator import _examples_text, generate_with_llm
 from imr.scene.models import Id, Scene, Strict
-from imr.schedules import Schedule, Slot
+from imr.scene.vocabulary import REQUIRED_DEVICES
 from imr.skills import SKILL_SUMMARIES, SKILLS
-from imr.vocabulary import REQUIRED_DEVICES
 
 PROMPTS = "imr.bench.methods"
 A = TypeVar("A", bound=BaseModel)

@@ -16,7 +16,7 @@ from enum import StrEnum
 from imr.goals.models import GoalSpec, WorkpieceGoal
 from imr.plan.models import TaskPlan
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 T = OperationType.TRANSPORT
 JOINS = (OperationType.WELD, OperationType.ASSEMBLE)

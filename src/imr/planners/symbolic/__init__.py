@@ -25,7 +25,7 @@ from imr.planners.symbolic.parse import parse
 from imr.planners.symbolic.resolve import Resolver
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 class SymbolicPlanner:

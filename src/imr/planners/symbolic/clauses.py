@@ -29,7 +29,7 @@ from imr.planners.symbolic.lexicon import (
 from imr.planners.symbolic.phrases import PhraseParser
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Role, Verb
 from imr.planners.symbolic.tokens import Token
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 _CONNECTIVES = THEN_WORDS | BEFORE_THAT | ADVERBS | {",", ":", "-", "and", "but", "so", "first"}
 _COMPOUND_WELD = frozenset({"tack", "spot", "seam"})

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 @dataclass

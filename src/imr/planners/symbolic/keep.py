@@ -26,7 +26,7 @@ from imr.planners.symbolic.shopfloor_words import (
     STAY_VERBS,
 )
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 PROCESSES = tuple(op for op in OperationType if op is not T)

@@ -7,7 +7,7 @@ Everything else an instruction contains must be a name or a description from the
 
 from __future__ import annotations
 
-from imr.vocabulary import MachineKind, OperationType
+from imr.scene.vocabulary import MachineKind, OperationType
 
 
 def words(text: str) -> list[str]:

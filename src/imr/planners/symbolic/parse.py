@@ -51,7 +51,7 @@ from imr.planners.symbolic.shopfloor_words import LATER_WORDS
 from imr.planners.symbolic.syntax import Parsed, Phrase, Prep
 from imr.planners.symbolic.tokens import sentences, tokenize
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 _SUBJECT_MODALS = MODALS | frozenset({"can", "may", "could", "might", "would", "'ll"})
 _CAUSATIVES = frozenset({"use", "have", "let", "get", "make", "ask", "tell", "instruct"})

@@ -40,7 +40,7 @@ from imr.planners.symbolic.lexicon import (
 from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Phrase, Prep, Role
 from imr.planners.symbolic.wordclass import WordClasses
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 
 class PhraseParser(WordClasses):

@@ -11,7 +11,7 @@ from imr.planners.symbolic.lexicon import LLM_HINT
 from imr.planners.symbolic.refer import Referrer
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 

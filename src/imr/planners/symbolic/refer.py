@@ -26,7 +26,7 @@ from imr.planners.symbolic.lexicon import (
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Phrase, Prep, not_understood
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE
+from imr.scene.vocabulary import RESULT_STATE
 
 RefKind = Literal["workpieces", "machines", "part", "device", "robot"]
 _ID_LIKE = frozenset("0123456789")

@@ -13,7 +13,7 @@ from __future__ import annotations
 from imr.planners.symbolic.function_words import CLAIMS, GOAL_PREPS, NEEDS, NEGATIONS
 from imr.planners.symbolic.lexicon import PROCESS_NOUNS, VERB_FORMS, VERBS, state_word, verb_form
 from imr.planners.symbolic.tokens import Token
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 _PHRASE_STARTS = frozenset(
     ["the", "a", "an", "this", "that", "these", "those", "its", "their", "it", "them"]

@@ -26,7 +26,7 @@ from imr.planners.symbolic.lexicon import (
 from imr.planners.symbolic.remark_words import harmless
 from imr.planners.symbolic.syntax import Clause, Phrase, Prep, Verb
 from imr.planners.symbolic.tokens import Token
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 #: Where a segment of a sentence ends: a remark, a kept part, a work-order step.
 SEPARATORS = frozenset({",", ":", "-", "->", ";", "so", "but"})

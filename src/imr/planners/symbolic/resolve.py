@@ -27,7 +27,7 @@ from imr.planners.symbolic.refer import Referrer
 from imr.planners.symbolic.scenewords import SceneWords
 from imr.planners.symbolic.syntax import Clause, Parsed, Phrase, Verb, quoted
 from imr.scene.models import Scene
-from imr.vocabulary import MachineKind, OperationType
+from imr.scene.vocabulary import MachineKind, OperationType
 
 T = OperationType.TRANSPORT
 _JOINING = frozenset(words("join attach connect fasten affix couple"))

@@ -33,7 +33,7 @@ from imr.planners.symbolic.lexicon import (
 )
 from imr.planners.symbolic.tokens import split_words
 from imr.scene.models import Scene
-from imr.vocabulary import MachineKind, OperationType
+from imr.scene.vocabulary import MachineKind, OperationType
 
 _TRAILING_NUMBER = re.compile(r"^(.*?)[\s_-]*0*(\d+)$")
 _PREFIX_WORDS = frozenset({"w", "wp", "p", "workpiece", "part", "piece", "item"})

@@ -9,7 +9,7 @@ from typing import Literal
 from imr.errors import InstructionError
 from imr.planners.symbolic.lexicon import KNOWN_ACTIONS, LLM_HINT
 from imr.planners.symbolic.tokens import Entity, Token
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 Role = Literal["goal", "loc", "source", "via", "with", "by", "for"]
 

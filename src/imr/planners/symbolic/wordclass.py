@@ -40,7 +40,7 @@ from imr.planners.symbolic.scenewords import SceneWords, trailing_number
 from imr.planners.symbolic.shopfloor_words import LATER_WORDS, STATE_VERBS, STAY_VERBS
 from imr.planners.symbolic.syntax import Cursor, Phrase
 from imr.planners.symbolic.tokens import Token
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 

@@ -7,7 +7,7 @@ from imr.goals.models import GoalSpec, ProcessGoal, WorkpieceGoal
 from imr.planners.tolerant.pieces import Evidence, Piece
 from imr.planners.tolerant.words import JOINS
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 
 class Composer:

@@ -20,7 +20,7 @@ from imr.planners.tolerant.words import (
     is_process_word,
 )
 from imr.scene.models import Scene
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 

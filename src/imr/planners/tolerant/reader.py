@@ -48,7 +48,7 @@ from imr.planners.tolerant.words import (
     is_process_word,
 )
 from imr.scene.models import Scene
-from imr.vocabulary import RESULT_STATE, OperationType
+from imr.scene.vocabulary import RESULT_STATE, OperationType
 
 
 class TolerantReader(PlaceReader, Composer):

@@ -7,7 +7,7 @@ import re
 
 from imr.planners.symbolic.function_words import GOAL_PREPS, LOC_PREPS, SOURCE_PREPS
 from imr.planners.symbolic.lexicon import PROCESS_NOUNS, VERB_FORMS, VERBS, words
-from imr.vocabulary import OperationType
+from imr.scene.vocabulary import OperationType
 
 T = OperationType.TRANSPORT
 LETTERS = re.compile(r"[\W_\d]+")

@@ -6,12 +6,12 @@ from dataclasses import replace
 
 import pytest
 
-from imr.checker import check_schedule
 from imr.examples import example_file
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
+from imr.graph.checker import check_schedule
+from imr.graph.schedules import Schedule, Slot
 from imr.plan import load_plan
 from imr.scene import load_scene
-from imr.schedules import Schedule, Slot
 
 # The FIFO schedule of the paper's example: (op, start, robot); every duration is 1.
 PAPER = [

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from imr.generate import LineSpec, generate_line, line_with_operations
+from imr.examples.generate import LineSpec, generate_line, line_with_operations
 from imr.graph import build_graph
 from imr.plan import check_plan
 from imr.scene import check_scene

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from imr.errors import InstanceFormatError
-from imr.jobshop import load_fjsp, load_jssp, parse_fjsp, parse_jssp
+from imr.graph.jobshop import load_fjsp, load_jssp, parse_fjsp, parse_jssp
 from imr.solvers import SOLVERS, SolverOptions, SolveStatus, solve
 from tests.conftest import ROOT
 

@@ -14,11 +14,11 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from imr import examples
-from imr.checker import check_schedule
 from imr.cli import app
 from imr.errors import SceneError
 from imr.graph import DisjunctiveGraph, build_graph, unallocate
 from imr.graph.build import allocate, zone_edges
+from imr.graph.checker import check_schedule
 from imr.graph.schedule_graph import ScheduleGraph, orient
 from imr.plan import load_plan
 from imr.plan.models import TaskPlan
