@@ -92,3 +92,15 @@ def test_the_tests_mirror_the_package() -> None:
         name = path.stem.removeprefix("test_")
         home = (PACKAGE / f"{name}.py").is_file() and name not in MOVED
         assert home or name in WHOLE_PROJECT, path.name
+
+
+def test_the_old_paths_of_moved_modules_still_work() -> None:
+    """For one release: `imr.checker` and the others re-export their new home's names."""
+    import importlib
+
+    for old, home in MOVED.items():
+        shim = importlib.import_module(f"imr.{old}")
+        new = importlib.import_module(f"imr.{home}.{old}")
+        assert shim.__all__, old
+        for name in shim.__all__:
+            assert getattr(shim, name) is getattr(new, name), f"imr.{old}.{name}"
