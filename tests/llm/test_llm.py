@@ -182,3 +182,24 @@ def test_a_cache_written_before_finish_reasons_still_answers(tmp_path: Path) -> 
     assert cache.get(parts) == ("old answer", None)
     cache.put(parts, "cut", "length")
     assert ResponseCache(path).get(parts) == ("cut", "length")
+
+
+def test_an_old_cache_migrated_by_another_process_meanwhile_still_opens(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Bench workers open one cache at the same moment: each may see the old table, and
+    the one that adds the column second must not fail (CI once lost 24 bench tests to
+    "duplicate column name: finish"). Here the other process wins between the look and
+    the change: the look still sees the old table, the column is already there."""
+    import sqlite3
+
+    import imr.llm.cache as cache_module
+
+    path = tmp_path / "old.sqlite"
+    with sqlite3.connect(path) as db:
+        db.execute("CREATE TABLE answers (key TEXT PRIMARY KEY, text TEXT, finish TEXT)")
+    monkeypatch.setattr(cache_module, "_columns", lambda db: {"key", "text"})
+    cache = cache_module.ResponseCache(path)
+    parts = {"model": "m", "messages": []}
+    cache.put(parts, "an answer", "stop")
+    assert cache.get(parts) == ("an answer", "stop")

@@ -16,15 +16,24 @@ def cache_key(parts: dict[str, Any]) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
 
 
+def _columns(db: sqlite3.Connection) -> set[str]:
+    return {str(row[1]) for row in db.execute("PRAGMA table_info(answers)")}
+
+
 class ResponseCache:
     def __init__(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         self.path = path
         with self._connect() as db:
-            db.execute("CREATE TABLE IF NOT EXISTS answers (key TEXT PRIMARY KEY, text TEXT)")
-            columns = {row[1] for row in db.execute("PRAGMA table_info(answers)")}
-            if "finish" not in columns:  # caches written before finish reasons were kept
-                db.execute("ALTER TABLE answers ADD COLUMN finish TEXT")
+            db.execute(
+                "CREATE TABLE IF NOT EXISTS answers (key TEXT PRIMARY KEY, text TEXT, finish TEXT)"
+            )
+            if "finish" not in _columns(db):  # caches written before finish reasons were kept
+                try:
+                    db.execute("ALTER TABLE answers ADD COLUMN finish TEXT")
+                except sqlite3.OperationalError as exc:  # another process just added it
+                    if "duplicate column" not in str(exc):
+                        raise
 
     def _connect(self) -> sqlite3.Connection:
         return sqlite3.connect(self.path, timeout=30)
