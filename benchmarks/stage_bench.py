@@ -35,11 +35,11 @@ from typing import Any
 from benchmarks.common import RESULTS, machine_info, md_table, measured_on, write_outputs
 from imr import examples
 from imr.examples.generate import LineSpec, generate_line
+from imr.examples.generate import polishing_cell as grown_polishing_cell
 from imr.goals import GoalSpec
 from imr.pipeline import RunOptions, RunResult, run
 from imr.report.run_files import write_run
-from imr.scene import load_scene
-from imr.scene.models import Scene, Workpiece
+from imr.scene.models import Scene
 
 KINDS = ("polishing", "line")
 #: The pipeline's own stages, then what `imr run` does with the result.
@@ -47,17 +47,10 @@ STAGES = ("plan", "check", "graph", "schedule", "program", "execute", "outcome",
 
 
 def polishing_cell(parts: int) -> tuple[Scene, str]:
-    """The bundled polishing cell with `parts` steel plates on its pallet."""
-    scene = load_scene(examples.example_file("polishing", "scene.json"))
-    ids = [f"W{i + 1}" for i in range(parts)]
-    machines = [
-        m.model_copy(update={"workpieces": ids}) if m.workpieces else m for m in scene.machines
-    ]
-    workpieces = [Workpiece(id=i, type="steel plate") for i in ids]
-    grown = scene.model_copy(update={"machines": machines, "workpieces": workpieces})
-    grown = Scene.model_validate(grown.model_dump())  # re-checked as a loaded scene is
+    """The bundled polishing cell with `parts` steel plates on its pallet, and its own
+    instruction."""
     instruction = examples.example_file("polishing", "instruction.txt").read_text().strip()
-    return grown, instruction
+    return grown_polishing_cell(parts), instruction
 
 
 def line_cell(parts: int, seed: int = 0) -> tuple[Scene, GoalSpec]:

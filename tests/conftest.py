@@ -102,18 +102,11 @@ def browser() -> Iterator[Any]:
 
 def polishing_with(parts: int) -> tuple[Scene, TaskPlan]:
     """The polishing example's cell with `parts` plates, and the plan its goals compile to."""
-    from imr.examples import example_file
+    from imr.examples.generate import polishing_cell
     from imr.goals import GoalSpec, compile_goals
-    from imr.scene import Scene, load_scene
 
-    scene = load_scene(example_file("polishing", "scene.json"))
-    ids = [f"W{i + 1}" for i in range(parts)]
-    data = scene.model_dump(exclude_defaults=True)
-    for m in data["machines"]:
-        if m.get("workpieces"):
-            m["workpieces"] = ids
-    data["workpieces"] = [{"id": i, "type": "steel plate"} for i in ids]
-    grown = Scene.model_validate(data)
+    grown = polishing_cell(parts)
+    ids = [w.id for w in grown.workpieces]
     wanted = {"processes": ["polish"], "destination": "Conveyor belt"}
     goals = GoalSpec.model_validate({"goals": [{"workpiece": i, **wanted} for i in ids]})
     return grown, compile_goals(grown, goals).plan

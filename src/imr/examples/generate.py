@@ -181,3 +181,19 @@ def line_with_operations(
             timed=timed,
         )
     )
+
+
+def polishing_cell(parts: int) -> Scene:
+    """The bundled polishing example's cell with `parts` steel plates on its pallet: the
+    paper's cell at any size, for tests and benchmarks of large cells."""
+    from imr.examples import example_file
+    from imr.scene import load_scene
+
+    scene = load_scene(example_file("polishing", "scene.json"))
+    ids = [f"W{i + 1}" for i in range(parts)]
+    data = scene.model_dump(exclude_defaults=True)
+    for m in data["machines"]:
+        if m.get("workpieces"):
+            m["workpieces"] = ids
+    data["workpieces"] = [{"id": i, "type": "steel plate"} for i in ids]
+    return Scene.model_validate(data)

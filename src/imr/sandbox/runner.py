@@ -61,6 +61,14 @@ _COMMAND = [sys.executable, "-I", "-m", CHILD]
 _ENV = {"PATH": "/usr/bin:/bin", "PYTHONHASHSEED": "0"}
 
 
+def _spawn(cwd: str) -> subprocess.Popen[str]:
+    """A sandbox process in `cwd`, waiting for its job on stdin."""
+    return subprocess.Popen(
+        _COMMAND, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True, cwd=cwd, env=_ENV,
+    )  # fmt: skip
+
+
 class Warm:
     """A sandbox process started ahead of its job, so that its start-up (a Python and
     imr's modules) overlaps the work before it; the program's limits still apply from
@@ -69,10 +77,7 @@ class Warm:
 
     def __init__(self) -> None:
         self._dir = tempfile.TemporaryDirectory(prefix="imr-sandbox-")
-        self.proc: subprocess.Popen[str] | None = subprocess.Popen(
-            _COMMAND, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-            text=True, cwd=self._dir.name, env=_ENV,
-        )  # fmt: skip
+        self.proc: subprocess.Popen[str] | None = _spawn(self._dir.name)
 
     def take(self) -> subprocess.Popen[str] | None:
         proc, self.proc = self.proc, None
@@ -126,11 +131,7 @@ def run_job(job: dict[str, Any], limits: Limits, warm: Warm | None = None) -> di
     if proc is not None:
         return _talk(proc, payload, limits)
     with tempfile.TemporaryDirectory(prefix="imr-sandbox-") as cwd:
-        fresh = subprocess.Popen(
-            _COMMAND, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-            text=True, cwd=cwd, env=_ENV,
-        )  # fmt: skip
-        return _talk(fresh, payload, limits)
+        return _talk(_spawn(cwd), payload, limits)
 
 
 def _talk(proc: subprocess.Popen[str], payload: str, limits: Limits) -> dict[str, Any]:
