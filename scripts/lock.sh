@@ -11,10 +11,10 @@ uv=${UV:-uv}
 # The exact versions the tests, ruff, mypy and the benchmarks were last checked with.
 # Both Quick start commands and .ci/run install with `pip install -c constraints.txt`, so
 # a new release of a dependency cannot change what a fresh machine gets. Every extra
-# (dev, local, bench) is pinned, for any platform, Python 3.11 and newer.
+# (dev, local, sim3d, bench) is pinned, for any platform, Python 3.11 and newer.
 # Made by scripts/lock.sh; do not edit by hand (CONTRIBUTING.md, "Dependencies").
 HEAD
-  "$uv" pip compile pyproject.toml --extra dev --extra local --extra bench --universal \
+  "$uv" pip compile pyproject.toml --extra dev --extra local --extra sim3d --extra bench --universal \
     --python-version 3.11 --no-header --annotation-style line --quiet
 } > constraints.txt.new
 mv constraints.txt.new constraints.txt

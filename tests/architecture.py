@@ -46,8 +46,9 @@ LAYERS: tuple[Layer, ...] = (
           ("planners", "graph", "skills")),
     Layer("scheduling and the process tree", "solvers over G; the operation process tree",
           ("solvers", "process_tree")),
-    Layer("execution", "running a program in the sandbox along F, and its fault records",
-          ("execution",)),
+    Layer("execution", "running a program in the sandbox along F, and its fault records; "
+          "the 3D cell that checks reach and collisions along F (the sim3d extra)",
+          ("execution", "sim3d")),
     Layer("programs", "program generation from the tree, deterministic or by a model",
           ("programs",)),
     Layer("pipeline", "the whole job, stage by stage", ("pipeline",)),

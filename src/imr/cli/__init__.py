@@ -70,6 +70,10 @@ COMMANDS: dict[str, Entry] = {
         ("run",),
         "Plan, schedule, generate the program, run it in the simulator and check the result.",
     ),
+    "check3d": Entry(
+        ("sim3d",),
+        "Check a run in 3D: arm reach, collisions along its schedule, keyframes (sim3d extra).",
+    ),
     "serve": Entry(
         ("serve",), "Serve the web app: load a cell, check what was understood, watch it run."
     ),

@@ -16,6 +16,7 @@ from imr.goals import compile_goals, goals_schema, load_goals
 from imr.plan import TaskPlan, load_plan
 from imr.plan.warnings import scene_warnings
 from imr.scene import Scene, load_scene
+from imr.sim3d.reach import validate_lines
 
 
 class SchemaName(StrEnum):
@@ -49,6 +50,9 @@ def validate(
     warned = scene_warnings(loaded)
     for problem in warned:
         err.print(f"warning: {scene}: {problem}", markup=False, soft_wrap=True)
+    reach, reached = validate_lines(loaded)
+    for line in reach:
+        (out if reached else err).print(line, markup=False, soft_wrap=True)
     if plan is not None:
         h = load_plan(plan, loaded, flexible=flexible)
         out.print(f"ok: {plan}: {len(h.operations)} operations, {len(h.allocations)} allocations")
@@ -58,6 +62,10 @@ def validate(
         out.print(
             f"ok: {goals}: {len(spec.goals)} goals, reached by {len(compiled.plan.operations)} operations"
         )
+    if not reached:
+        err.print(f"error: {scene}: an arm cannot reach a point of its workspace (above)",
+                  markup=False)  # fmt: skip
+        raise typer.Exit(EXIT_INPUT)
     if strict and warned:
         err.print(f"error: {len(warned)} warning(s) and --strict", markup=False)
         raise typer.Exit(EXIT_INPUT)

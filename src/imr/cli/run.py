@@ -194,6 +194,14 @@ def run_command(
     fail_rate: FailRateOpt = 0.0,
     fail_seed: FailSeedOpt = 0,
     on_fault: OnFaultOpt = "continue",
+    sim3d: Annotated[
+        bool,
+        typer.Option(
+            "--sim3d",
+            help="Also check the schedule in 3D with the robots' arm models: reach, collisions, "
+            "keyframes with --out (the sim3d extra; see `imr check3d`).",
+        ),
+    ] = False,
 ) -> None:
     """Plan, schedule, generate the program, run it in the simulator and check the result."""
     if goals is not None and instruction:
@@ -245,4 +253,17 @@ def run_command(
     if result.stop is not None:
         print_stop(result.stop, len(result.graph.nodes) if result.graph else 0, out_dir)
         raise typer.Exit(EXIT_STOPPED)
+    checked = _check3d(result, out_dir) if sim3d else True
     _fail(result, scene, out_dir)
+    if not checked:
+        raise typer.Exit(EXIT_INPUT)
+
+
+def _check3d(result: RunResult, out_dir: Path | None) -> bool:
+    """`--sim3d`: the 3D check of the run's schedule; whether it passed."""
+    from imr.cli.sim3d import check_result
+
+    if result.f is None:
+        err.print("3D check: skipped, the run has no schedule", markup=False)
+        return True
+    return check_result(result, out_dir)

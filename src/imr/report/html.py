@@ -12,6 +12,7 @@ from pathlib import Path
 from imr.files import write_text
 from imr.report.faults import fault_section, has_fault_section
 from imr.report.htmlkit import page
+from imr.report.keyframes import check3d_section, has_check3d
 from imr.report.load import read_run
 from imr.report.outcome import banner, outcome_section
 from imr.report.sections import (
@@ -57,8 +58,11 @@ def build_report(run_dir: Path, figures: bool = True) -> Path:
         schedule_section(files),
         timeline_section(files),
         state_section(files, drawing, states),
-        program_section(files),
     ]
+    if has_check3d(run_dir):  # the 3D check's keyframes, next to the step slider
+        body.append(check3d_section(run_dir))
+        nav.insert(nav.index(("state", "Step by step")) + 1, ("check3d", "3D check"))
+    body.append(program_section(files))
     if figures:
         from imr.report.figures import write_figures  # matplotlib: only for the PNG files
 

@@ -45,6 +45,10 @@ def _robot_references(scene: Scene) -> Iterable[Problem]:
         for dev, count in Counter(robot.devices).items():
             if count > 1:
                 yield Problem(f"robots[{i}].devices", f"device {dev.value!r} listed {count} times")
+        if robot.arm is not None and robot.position is None:
+            yield Problem(
+                f"robots[{i}].arm", "an arm stands at the robot's position: give 'position'"
+            )
 
 
 def _placements(scene: Scene) -> Iterable[Problem]:

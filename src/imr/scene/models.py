@@ -15,6 +15,7 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    PositiveFloat,
     StringConstraints,
     model_validator,
 )
@@ -48,6 +49,20 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+class Arm(Strict):
+    """The arm's kinematic model and how its base stands in the cell, for the 3D check
+    (`imr check3d`, the sim3d extra): the base sits at the robot's `position`, `height`
+    metres above the floor, turned `yaw` degrees about the vertical."""
+
+    model: Id = Field(
+        description="A bundled arm (kuka_iiwa, xarm6, panda) or the path of a URDF file."
+    )
+    height: float = Field(default=0.0, description="Base height above the floor, in metres.")
+    yaw: float = Field(
+        default=0.0, description="Base rotation about the vertical, in degrees (0: facing +x)."
+    )
+
+
 class Robot(Strict):
     """A robot arm: what it carries and which machines it can reach."""
 
@@ -70,6 +85,10 @@ class Robot(Strict):
         default=0.0,
         ge=0,
         description="Seconds to pick a part, and again to place it (camera, approach, grasp).",
+    )
+    arm: Arm | None = Field(
+        default=None,
+        description="Optional arm model and base pose for the 3D check; needs 'position'.",
     )
 
     def carries(self, device: Device) -> bool:
@@ -127,6 +146,13 @@ class Machine(Strict):
         'process_times: {"housing": {"polish": 120}}.',
     )
     position: Position | None = Field(default=None, description="Optional layout position.")
+    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] | None = Field(
+        default=None,
+        description="Its box in the 3D check: length (along x), width (along y) and height, "
+        "in metres; a machine holding several parts has its places spread along the longer "
+        "side. When omitted: 0.4 m square (0.3 m per place along x), as high as its lowest "
+        "point less 2 cm.",
+    )
 
     @model_validator(mode="before")
     @classmethod

@@ -1,0 +1,157 @@
+"""Contacts along the schedule: arms set to where they are at each sampled time, then every
+pair of arms, and every arm with every machine it is not working on, measured against a
+margin. Contacts of the same two things during the same two operations are one contact,
+reported at its first time with its smallest distance.
+
+A contact between two working arms comes with the zone that would keep them apart: the
+machines both operations work on, or else the machine of each nearest the contact. A zone
+is entered by one robot at a time, so the solver can no longer overlap the two operations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import combinations
+from typing import Any
+
+from imr.sim3d.cell import Cell
+from imr.sim3d.motion import Motion, Timeline
+
+MARGIN = 0.02  # metres: closer than this is a contact
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Two things closer than the margin: two arms, or an arm and a machine."""
+
+    time: float
+    robot: str
+    operation: str | None  # None: the robot rests at home
+    other: str  # a robot's or a machine's id
+    other_operation: str | None
+    machine: bool  # `other` is a machine
+    distance: float  # metres, negative when the shapes overlap
+    near: tuple[float, float, float]
+    zone: tuple[str, ...] = ()  # machines of a zone that would keep the two apart
+    what: str = ""
+    other_what: str = ""
+
+    def line(self, seconds: bool) -> str:
+        when = f"t = {self.time:.1f} s" if seconds else f"step {self.time:.2f}"
+        gap = "overlap" if self.distance < 0 else f"come within {self.distance * 100:.1f} cm"
+        mine = self.what or "resting at home"
+        if self.machine:
+            return (
+                f"collision at {when}: {self.robot} ({mine}) and machine {self.other} "
+                f"{gap}; move the robot or the machine, or raise the machine's points"
+            )
+        theirs = self.other_what or "resting at home"
+        text = f"collision at {when}: {self.robot} ({mine}) and {self.other} ({theirs}) {gap}"
+        if self.zone:
+            return f"{text}; a zone of {' + '.join(self.zone)} would keep them apart"
+        idle = self.robot if self.operation is None else self.other
+        return f"{text}; move {idle}'s base or turn its yaw: it is in the way at home"
+
+    def suggested_zone(self) -> dict[str, Any] | None:
+        if not self.zone:
+            return None
+        return {"id": "zone " + " + ".join(self.zone), "machines": list(self.zone)}
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "time": round(self.time, 3),
+            "robot": self.robot,
+            "operation": self.operation,
+            "other": self.other,
+            "other_operation": self.other_operation,
+            "other_is_machine": self.machine,
+            "distance_m": round(self.distance, 4),
+            "near": [round(c, 3) for c in self.near],
+            "suggested_zone": self.suggested_zone(),
+        }
+
+
+def _zone(
+    cell: Cell, a: Motion | None, b: Motion | None, near: tuple[float, ...]
+) -> tuple[str, ...]:
+    if a is None or b is None:
+        return ()
+    shared = [m for m in a.window.machines if m in b.window.machines]
+    if shared:
+        return tuple(dict.fromkeys(shared))
+
+    def nearest(motion: Motion) -> str:
+        return min(motion.window.machines, key=lambda m: math.dist(cell.boxes[m].centre, near[:2]))
+
+    return tuple(dict.fromkeys([nearest(a), nearest(b)]))
+
+
+def find_contacts(
+    cell: Cell, timeline: Timeline, times: list[float], margin: float = MARGIN
+) -> list[Contact]:
+    """Every contact at the sampled times, one per two things and two operations."""
+    found: dict[tuple[str, str | None, str, str | None], Contact] = {}
+    robots = list(cell.arms)
+    for t in times:
+        timeline.move_to(t)
+        doing = {r: timeline.doing(r, t) for r in robots}
+        for a, b in combinations(robots, 2):
+            hit = cell.closest(cell.arms[a].body, cell.arms[b].body, margin)
+            if hit is not None:
+                _keep(found, cell, t, a, doing[a], b, doing[b], False, hit)
+        for r in robots:
+            current = doing[r]
+            working = current.window.machines if current is not None else ()
+            for machine, body in cell.machine_bodies.items():
+                if machine in working:
+                    continue  # the arm is meant to touch the machine it works on
+                hit = cell.closest(cell.arms[r].body, body, margin)
+                if hit is not None:
+                    _keep(found, cell, t, r, doing[r], machine, None, True, hit)
+    return sorted(found.values(), key=lambda c: (c.time, c.robot, c.other))
+
+
+def _keep(
+    found: dict[Any, Contact],
+    cell: Cell,
+    t: float,
+    robot: str,
+    mine: Motion | None,
+    other: str,
+    theirs: Motion | None,
+    machine: bool,
+    hit: tuple[float, Any],
+) -> None:
+    distance, near = hit
+    key = (robot, mine.window.op if mine else None, other, theirs.window.op if theirs else None)
+    if key in found:
+        if distance < found[key].distance:
+            first = found[key]
+            found[key] = Contact(
+                first.time,
+                first.robot,
+                first.operation,
+                first.other,
+                first.other_operation,
+                machine,
+                distance,
+                first.near,
+                first.zone,
+                first.what,
+                first.other_what,
+            )
+        return
+    found[key] = Contact(
+        t,
+        robot,
+        key[1],
+        other,
+        key[3],
+        machine,
+        distance,
+        tuple(near),
+        _zone(cell, mine, theirs, near) if not machine else (),
+        mine.window.label() if mine else "",
+        theirs.window.label() if theirs else "",
+    )

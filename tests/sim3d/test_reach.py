@@ -1,0 +1,98 @@
+"""Reach by inverse kinematics on PyBullet's arm models (the sim3d extra)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from imr.scene.models import Scene
+from imr.sim3d.arms import BUNDLED
+from imr.sim3d.cell import Cell
+from imr.sim3d.geometry import Target
+from imr.sim3d.reach import check_reach, validate_lines
+
+pytestmark = pytest.mark.sim3d
+
+
+def _cell_scene(model: str, machine_at: tuple[float, float, float] = (0.5, 0.0, 0.5)) -> Scene:
+    x, y, z = machine_at
+    return Scene.model_validate(
+        {
+            "robots": [
+                {
+                    "id": "R",
+                    "workspace": ["Table"],
+                    "position": [0.0, 0.0],
+                    "arm": {"model": model, "height": 0.3, "yaw": 0},
+                }
+            ],
+            "machines": [
+                {
+                    "id": "Table",
+                    "kind": "other",
+                    "position": [x, y],
+                    "points": {"Place_Point": [x, y, z]},
+                }
+            ],
+        }
+    )
+
+
+@pytest.fixture(scope="module", params=sorted(BUNDLED))
+def cell(request: pytest.FixtureRequest) -> Iterator[Cell]:
+    with Cell(_cell_scene(request.param)) as made:
+        yield made
+
+
+def test_a_point_inside_the_reach_is_reached_with_the_tool_down(cell: Cell) -> None:
+    arm = cell.arms["R"]
+    found = cell.solve(arm, Target("p", (0.45, 0.1, 0.45)))
+    assert found.reached, found
+    cell.set(arm, found.q)
+    tip, axis = cell.tool_tip(arm)
+    assert math.dist(tip, (0.45, 0.1, 0.45)) < 0.005
+    assert axis[2] < -0.99  # pointing down
+    cell.set(arm, arm.home)
+
+
+def test_a_point_outside_the_reach_is_refused_with_the_distance(cell: Cell) -> None:
+    arm = cell.arms["R"]
+    assert not cell.solve(arm, Target("far", (1.6, 0.0, 0.5))).reached
+
+
+@settings(max_examples=15, deadline=None)
+@given(bearing=st.floats(-math.pi, math.pi), extra=st.floats(0.1, 1.0), z=st.floats(-0.2, 1.2))
+def test_no_point_beyond_the_data_sheet_reach_is_ever_reached(
+    cell: Cell, bearing: float, extra: float, z: float
+) -> None:
+    arm = cell.arms["R"]
+    assert arm.model.reach is not None
+    radius = arm.model.reach + arm.model.tool_length + 0.36 + extra  # past the shoulder too
+    point = (radius * math.cos(bearing), radius * math.sin(bearing), arm.base[2] + z)
+    assert not cell.solve(arm, Target("far", point)).reached
+
+
+def test_reach_lists_unreachable_points_with_distance_and_reason() -> None:
+    with Cell(_cell_scene("xarm6", (1.5, 0.0, 0.5))) as far:
+        (answer,) = check_reach(far)
+    assert answer.reaches == () and not answer.ok
+    lines = answer.lines()
+    assert lines[0] == "R (UFactory xArm 6) really reaches: no machine"
+    assert "R cannot reach Table.Place_Point at (1.50, 0.00, 0.50)" in lines[1]
+    assert "1.51 m from its base, beyond the UFactory xArm 6's reach of 0.70 m" in lines[1]
+
+
+def test_reach_says_what_the_workspace_leaves_out() -> None:
+    scene = _cell_scene("panda").model_copy(deep=True)
+    data = scene.model_dump(mode="json")
+    data["robots"][0]["workspace"] = []
+    lines, ok = validate_lines(Scene.model_validate(data))
+    assert ok
+    assert lines == [
+        "reach: R (Franka Panda) really reaches: Table",
+        "reach:   it also reaches Table, which its workspace does not list",
+    ]
