@@ -19,6 +19,7 @@ from imr.sim3d.cell import Cell
 from imr.sim3d.motion import Motion, Timeline
 
 MARGIN = 0.02  # metres: closer than this is a contact
+BASE_RADIUS = 0.4  # metres: room for the base and shoulder beyond the data sheet's reach
 
 
 @dataclass(frozen=True)
@@ -87,23 +88,58 @@ def _zone(
     return tuple(dict.fromkeys([nearest(a), nearest(b)]))
 
 
+def _within(cell: Cell, robot: str, margin: float) -> float:
+    """How far from its base any part of the arm can be (infinite for an arm of unknown
+    reach): what is further away can never touch it."""
+    arm = cell.arms[robot]
+    if arm.model.reach is None:
+        return math.inf
+    return arm.model.reach + arm.model.tool_length + BASE_RADIUS + margin
+
+
+def _box_distance(cell: Cell, machine: str, point: tuple[float, float, float]) -> float:
+    box = cell.boxes[machine]
+    dx = max(abs(point[0] - box.centre[0]) - box.size[0] / 2, 0.0)
+    dy = max(abs(point[1] - box.centre[1]) - box.size[1] / 2, 0.0)
+    dz = max(point[2] - box.top, 0.0)
+    return math.hypot(dx, dy, dz)
+
+
 def find_contacts(
     cell: Cell, timeline: Timeline, times: list[float], margin: float = MARGIN
 ) -> list[Contact]:
-    """Every contact at the sampled times, one per two things and two operations."""
+    """Every contact at the sampled times, one per two things and two operations.
+
+    Pairs that can never meet (further apart than their arms reach) are not measured, and a
+    pair is measured again only when one of its arms moves: two arms resting at home are
+    measured once."""
     found: dict[tuple[str, str | None, str, str | None], Contact] = {}
     robots = list(cell.arms)
-    for t in times:
+    pairs = [
+        (a, b)
+        for a, b in combinations(robots, 2)
+        if math.dist(cell.arms[a].base, cell.arms[b].base)
+        <= _within(cell, a, margin) + _within(cell, b, margin)
+    ]
+    near_machines = {
+        r: [(m, body) for m, body in cell.machine_bodies.items()
+            if _box_distance(cell, m, cell.arms[r].base) <= _within(cell, r, margin)]
+        for r in robots
+    }  # fmt: skip
+    for n, t in enumerate(times):
         timeline.move_to(t)
         doing = {r: timeline.doing(r, t) for r in robots}
-        for a, b in combinations(robots, 2):
+        moving = {r for r in robots if doing[r] is not None or n == 0}
+        for a, b in pairs:
+            if a not in moving and b not in moving:
+                continue
             hit = cell.closest(cell.arms[a].body, cell.arms[b].body, margin)
             if hit is not None:
                 _keep(found, cell, t, a, doing[a], b, doing[b], False, hit)
-        for r in robots:
+        for r in moving:
             current = doing[r]
             working = current.window.machines if current is not None else ()
-            for machine, body in cell.machine_bodies.items():
+            for machine, body in near_machines[r]:
                 if machine in working:
                     continue  # the arm is meant to touch the machine it works on
                 hit = cell.closest(cell.arms[r].body, body, margin)

@@ -1,6 +1,6 @@
 """Keyframes: the cell rendered at chosen instants, each robot labelled with what it does,
 like the paper's keyframe figure. PyBullet's TinyRenderer draws on the CPU (no display);
-matplotlib adds the labels and writes the PNG."""
+Pillow (which matplotlib brings) adds the labels and writes the PNG."""
 
 from __future__ import annotations
 
@@ -14,6 +14,8 @@ from imr.sim3d.motion import Timeline
 
 WIDTH, HEIGHT = 640, 420
 MAX_KEYFRAMES = 12
+FOV = 45.0  # degrees, vertical
+CAPTION = 0.16  # of the height: the strip under the picture that says what each robot does
 
 
 @dataclass(frozen=True)
@@ -52,18 +54,23 @@ def instants(
 
 
 def _camera(cell: Cell) -> tuple[list[float], list[float]]:
-    """A view from above, on the robots' side of the machines, a little to the side."""
+    """A view from above and a little to the side, on the side where most arms stand, far
+    enough for the whole cell (machines and arms a metre up) to fit the picture."""
     boxes = [(*b.centre, b.top) for b in cell.boxes.values()]
     bases = [a.base for a in cell.arms.values()]
-    points = boxes + bases
-    xs, ys = [p[0] for p in points], [p[1] for p in points]
-    centre = [(min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2, 0.5]
-    extent = max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
+    points = boxes + bases + [(x, y, z + 0.9) for x, y, z in bases]
+    lows = [(*b.centre, 0.0) for b in cell.boxes.values()]
+    every = points + lows
+    low = [min(p[k] for p in every) for k in range(3)]
+    high = [max(p[k] for p in every) for k in range(3)]
+    centre = [(lo + hi) / 2 for lo, hi in zip(low, high, strict=True)]
+    radius = max(0.5, math.dist(low, high) / 2)
     behind = sum(1 if b[1] > centre[1] else -1 for b in bases)
     yaw = 160.0 if behind > 0 else -20.0  # yaw 0: the camera at -y, looking along +y
+    distance = radius / math.sin(math.radians(FOV / 2)) * 0.8
     pb = cell.pb
-    view = pb.computeViewMatrixFromYawPitchRoll(centre, 0.9 * extent + 0.9, yaw, -42, 0, 2)
-    projection = pb.computeProjectionMatrixFOV(50, WIDTH / HEIGHT, 0.05, 20)
+    view = pb.computeViewMatrixFromYawPitchRoll(centre, distance, yaw, -35, 0, 2)
+    projection = pb.computeProjectionMatrixFOV(FOV, WIDTH / HEIGHT, 0.05, 30)
     return list(view), list(projection)
 
 
@@ -84,16 +91,15 @@ def render(
     cell: Cell, timeline: Timeline, times: list[float], folder: Path, seconds: bool
 ) -> list[Keyframe]:
     """Draw each instant to folder/keyframe_NN.png and return what was drawn."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+    from PIL import Image, ImageDraw, ImageFont
 
     folder.mkdir(parents=True, exist_ok=True)
     for stale in folder.glob("keyframe_*.png"):
         stale.unlink()
     view, projection = _camera(cell)
+    font, bold = ImageFont.load_default(size=11), ImageFont.load_default(size=13)
+    strip = round(HEIGHT * CAPTION / (1 - CAPTION))
     frames = []
     for n, t in enumerate(times, 1):
         timeline.move_to(t)
@@ -106,41 +112,36 @@ def render(
             lightDirection=[0.6, -0.4, 1.0],
             physicsClientId=cell.client,
         )
-        image = np.reshape(np.asarray(rgba, dtype=np.uint8), (HEIGHT, WIDTH, 4))[:, :, :3]
+        pixels = np.reshape(np.asarray(rgba, dtype=np.uint8), (HEIGHT, WIDTH, 4))[:, :, :3]
+        image = Image.new("RGB", (WIDTH, HEIGHT + strip), "white")
+        image.paste(Image.fromarray(pixels), (0, 0))
+        draw = ImageDraw.Draw(image)
+        for machine, box in cell.boxes.items():
+            x, y = _pixel((*box.centre, box.top), view, projection)
+            _label(draw, (x, y - 8), machine, font, "#ffffffb0")
         doing = {}
-        fig = plt.figure(figsize=(WIDTH / 100, HEIGHT / 100), dpi=100)
-        ax = fig.add_axes((0, 0, 1, 1))
-        ax.imshow(image)
-        ax.set_axis_off()
         for robot, arm in cell.arms.items():
             motion = timeline.doing(robot, t)
             doing[robot] = motion.window.label() if motion else "at home"
-            x, y = _pixel((arm.base[0], arm.base[1], arm.base[2] + 0.95), view, projection)
-            ax.text(
-                x,
-                y,
-                f"{robot}\n{doing[robot]}",
-                ha="center",
-                va="bottom",
-                fontsize=7,
-                bbox={"boxstyle": "round", "fc": "white", "alpha": 0.85, "lw": 0.4},
+            x, y = _pixel(
+                (arm.base[0], arm.base[1], max(arm.base[2] - 0.05, 0.0)), view, projection
             )
-        for machine, box in cell.boxes.items():
-            x, y = _pixel((*box.centre, 0.0), view, projection)
-            ax.text(x, y, machine, ha="center", va="top", fontsize=7, color="#333")
+            _label(draw, (x, y + 8), robot, font, "#fff3b0")
         when = f"t = {t:.1f} s" if seconds else f"step {t:.2f}"
-        ax.text(
-            8,
-            8,
-            when,
-            ha="left",
-            va="top",
-            fontsize=9,
-            weight="bold",
-            bbox={"fc": "white", "alpha": 0.85, "lw": 0},
-        )
+        draw.text((8, 6), when, fill="black", font=bold)
+        for k, (robot, what) in enumerate(doing.items()):
+            draw.text((8, HEIGHT + 4 + 14 * k), f"{robot}: {what}", fill="#222", font=font)
         path = folder / f"keyframe_{n:02d}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        image.save(path, optimize=False)
         frames.append(Keyframe(t, path, doing))
     return frames
+
+
+def _label(draw: Any, at: tuple[float, float], text: str, font: Any, fill: str) -> None:
+    """A boxed label centred on `at`, kept inside the picture."""
+    left, top, right, bottom = draw.textbbox((0, 0), text, font=font)
+    w, h = right - left + 8, bottom - top + 6
+    x = min(max(at[0] - w / 2, 2), WIDTH - w - 2)
+    y = min(max(at[1] - h / 2, 2), HEIGHT - h - 2)
+    draw.rounded_rectangle((x, y, x + w, y + h), radius=4, fill=fill, outline="#666")
+    draw.text((x + 4 - left, y + 3 - top), text, fill="black", font=font)

@@ -13,6 +13,7 @@ unit, sampled as finely as seconds are).
 from __future__ import annotations
 
 import bisect
+import math
 from collections import defaultdict
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -25,6 +26,7 @@ from imr.sim3d.geometry import Target, work_point
 
 TRANSPORT_PROFILE = tuple(i / 7 for i in range(8))
 PROCESS_PROFILE = (0.0, 0.15, 0.3, 0.7, 0.85, 1.0)
+MAX_STEP = 0.03  # radians the joints turn in all between two sampled instants
 
 
 @dataclass(frozen=True)
@@ -181,13 +183,18 @@ class Timeline:
         for robot, arm in self.cell.arms.items():
             self.cell.set(arm, self.pose(robot, t))
 
-    def sample_times(self, per_motion: int = 28) -> list[float]:
-        """Times to check: `per_motion` per operation window (4 per keyframe segment on a
-        transport), every keyframe, and 0."""
+    def sample_times(self, step: float = MAX_STEP) -> list[float]:
+        """Times to check: every keyframe, and between two keyframes enough instants that
+        the arm's joints turn at most `step` radians in all from one to the next (so no
+        point of an arm a metre long moves more than `step` metres between two samples).
+        Where an arm holds still, only the keyframes."""
         times = {0.0}
         for ms in self.motions.values():
             for m in ms:
-                start, end = m.times[0], m.times[-1]
                 times.update(m.times)
-                times.update(start + (end - start) * i / per_motion for i in range(per_motion))
+                for k in range(len(m.times) - 1):
+                    t0, t1 = m.times[k], m.times[k + 1]
+                    turn = sum(abs(b - a) for a, b in zip(m.poses[k], m.poses[k + 1], strict=True))
+                    count = math.ceil(turn / step)
+                    times.update(t0 + (t1 - t0) * i / count for i in range(1, count))
         return sorted(times)

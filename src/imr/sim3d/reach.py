@@ -17,6 +17,9 @@ from imr.sim3d.cell import Arm, Cell
 from imr.sim3d.geometry import Target, points_to_reach
 
 
+SHOULDER = 0.4  # metres: a data sheet's reach is from the shoulder, this high above the base
+
+
 @dataclass(frozen=True)
 class Unreachable:
     """A point of a machine a robot's arm cannot put its tool on, and why."""
@@ -86,15 +89,17 @@ class RobotReach:
 
 def _reason(cell: Cell, arm: Arm, target: Target, distance: float) -> str | None:
     """Why the arm cannot reach `target`, or None when it can."""
-    found = cell.solve(arm, target)
-    if found.reached:
-        return None
     reach = arm.model.reach
+    hopeless = reach is not None and distance > reach + arm.model.tool_length + SHOULDER
+    found = None if hopeless else cell.solve(arm, target)  # IK could not get there anyway
+    if found is not None and found.reached:
+        return None
     if reach is not None and distance > reach + arm.model.tool_length:
         return (
             f"{distance:.2f} m from its base, beyond the {arm.model.title}'s reach of "
             f"{reach:.2f} m (with the tool, {reach + arm.model.tool_length:.2f} m)"
         )
+    assert found is not None
     if found.error <= 0.005:
         return (
             f"reachable only with the tool tilted {found.angle:.0f} degrees from the "
