@@ -57,5 +57,5 @@ def test_a_scene_without_arm_models_has_nothing_to_check() -> None:
 
 
 def test_a_folder_that_is_not_a_run_is_refused(tmp_path: Path) -> None:
-    with pytest.raises(UserError, match="has no scene.json"):
+    with pytest.raises(UserError, match=r"has no scene\.json"):
         check_run(tmp_path)

@@ -16,7 +16,6 @@ from imr.scene.models import Scene
 from imr.sim3d.cell import Arm, Cell
 from imr.sim3d.geometry import Target, points_to_reach
 
-
 SHOULDER = 0.4  # metres: a data sheet's reach is from the shoulder, this high above the base
 
 
