@@ -44,10 +44,20 @@ def test_check3d_fails_on_a_collision_with_one_line_per_contact(tmp_path: Path) 
     assert len(contacts) == 1
     assert "O1 transport A1 Left pallet -> Buffer" in contacts[0]
     assert "O2 transport B1 Right pallet -> Buffer" in contacts[0]
-    assert 'suggested zone: {"id": "zone Buffer", "machines": ["Buffer"]}' in result.output
+    assert "overlap at (" in contacts[0]  # where they meet
+    zone = 'suggested zone: {"id": "zone Buffer", "machines": ["Buffer"]}'
+    assert f'{zone}  (add it to the scene\'s "zones"; with it the same plan takes 2 steps' in (
+        result.stderr
+    )
     saved = json.loads((tmp_path / "check3d.json").read_text())
     assert saved["ok"] is False and saved["keyframes"] == []
-    assert not (tmp_path / "keyframes").exists()
+    assert saved["makespan"] == 1 and saved["zoned_makespan"] == 2
+    assert not list(tmp_path.glob("keyframes/*.png"))
+    drawn = _invoke("check3d", str(tmp_path))
+    frames = json.loads((tmp_path / "check3d.json").read_text())["keyframes"]
+    assert drawn.exit_code == 1 and [bool(k["contact"]) for k in frames] == [False, True]
+    assert _invoke("check3d", str(tmp_path), "--no-keyframes").exit_code == 1
+    assert not list(tmp_path.glob("keyframes/*.png"))  # no stale pictures of the last check
 
 
 @pytest.mark.sim3d
@@ -70,6 +80,11 @@ def test_validate_lists_each_unreachable_point_and_exits_1(tmp_path: Path) -> No
     assert "reach: Left arm (KUKA LBR iiwa 7) really reaches: Left pallet, Buffer" in result.output
     assert "Right arm cannot reach Right pallet.Place_Point at (1.80, 0.50, 0.62)" in result.output
     assert "an arm cannot reach a point of its workspace" in result.stderr
+    assert "ok:" not in result.output  # a scene an arm cannot work is not ok
+    assert (
+        "1.36 m from its base, beyond the KUKA LBR iiwa 7's reach of 0.80 m (with the tool, "
+        "0.90 m): move the base at least 0.51 m towards it"
+    ) in result.output
     ok = _invoke("validate", str(examples.example_file("polishing-3d", "scene.json")))
     assert ok.exit_code == 0, ok.output
     assert "reach: Robot 3 (Franka Panda) really reaches: Polishing table 1, Conveyor belt" in (
@@ -99,3 +114,8 @@ def test_check3d_on_a_folder_that_is_no_run(tmp_path: Path) -> None:
     result = _invoke("check3d", str(tmp_path))
     assert result.exit_code == 1
     assert "has no scene.json" in result.stderr
+    missing = _invoke("check3d", str(tmp_path / "nowhere"))
+    assert missing.exit_code == 1 and "nowhere does not exist" in missing.stderr
+    (tmp_path / "scene.json").write_text("{}")
+    a_file = _invoke("check3d", str(tmp_path / "scene.json"))
+    assert a_file.exit_code == 1 and "is a file, not a folder" in a_file.stderr

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -59,3 +61,35 @@ def test_a_scene_without_arm_models_has_nothing_to_check() -> None:
 def test_a_folder_that_is_not_a_run_is_refused(tmp_path: Path) -> None:
     with pytest.raises(UserError, match=r"has no scene\.json"):
         check_run(tmp_path)
+
+
+# The README's screenshot (docs/sim3d.png) is the one this test takes. Refresh it with
+# `IMR_REFRESH_SCREENSHOT=1 .venv/bin/pytest tests/sim3d/test_check.py -k browser`.
+SCREENSHOT = Path(__file__).resolve().parents[2] / "docs" / "sim3d.png"
+
+
+def test_the_report_shows_the_keyframes_in_a_browser(
+    run_dir: Path, browser: Any, tmp_path: Path
+) -> None:
+    from imr.report.html import build_report
+    from imr.sim3d.check import check_run
+
+    assert check_run(run_dir).ok
+    page_file = build_report(run_dir, figures=False)
+    page = browser.new_page(viewport={"width": 1200, "height": 900})
+    page.goto(page_file.as_uri())
+    section = page.locator("#check3d")
+    assert "Passed: every point is within reach" in section.inner_text()
+    loaded = page.eval_on_selector_all(
+        "#check3d figure.keyframe img", "imgs => imgs.map(i => i.complete && i.naturalWidth)"
+    )
+    assert loaded == [640] * 6  # every keyframe decoded, at its full width
+    page.add_style_tag(content="header { position: static !important; }")
+    section.scroll_into_view_if_needed()
+    shot = SCREENSHOT if os.environ.get("IMR_REFRESH_SCREENSHOT") else tmp_path / "sim3d.png"
+    section.screenshot(path=str(shot))
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)[..., :3]
+    assert pixels.shape[0] > 500 and float(pixels.std()) > 0.1  # not blank
+    page.close()

@@ -7,9 +7,11 @@ from pathlib import Path
 
 import pytest
 
+from imr.errors import UserError
 from imr.scene import load_scene
 from imr.sim3d.cell import Cell
-from imr.sim3d.keyframes import CAPTION, HEIGHT, WIDTH, instants, render
+from imr.sim3d.collisions import Contact
+from imr.sim3d.keyframes import CAPTION, HEIGHT, WIDTH, Shot, instants, render
 from imr.sim3d.motion import Timeline, Window, plan_motions
 from tests.conftest import DATA
 
@@ -24,19 +26,43 @@ def _timeline(cell: Cell) -> Timeline:
     return Timeline(cell, plan_motions(cell, schedule))
 
 
-def test_instants_are_each_operation_start_or_every_n(tmp_path: Path) -> None:
+def test_instants_are_each_operation_start_or_every_n_and_each_contact() -> None:
     with Cell(load_scene(DATA / "sim3d" / "two_arms.json")) as cell:
         timeline = _timeline(cell)
-        assert instants(timeline) == pytest.approx([1 / 3, 1 + 1 / 3])
-        assert instants(timeline, every=0.5) == [0.0, 0.5, 1.0, 1.5, 2.0]
-        assert len(instants(timeline, every=0.01, limit=5)) == 5
+        assert [s.time for s in instants(timeline)] == pytest.approx([1 / 3, 1 + 1 / 3])
+        assert [s.time for s in instants(timeline, every=0.5)] == [0.0, 0.5, 1.0, 1.5, 2.0]
+        assert len(instants(timeline, every=0.02)) == 101  # --every is not thinned
+        with pytest.raises(UserError, match="would draw 2001 keyframes"):
+            instants(timeline, every=0.001)
+        with pytest.raises(UserError, match="--every must be more than 0"):
+            instants(timeline, every=0)
+        touch = Contact(0.7, "Left arm", "O1", "Right arm", None, False, -0.01, (0, 0, 1))
+        shots = instants(timeline, contacts=[touch])
+        assert [(s.time, s.contact) for s in shots][1] == (0.7, touch)
+
+
+def test_a_contact_frame_paints_both_bodies_red_and_then_back(tmp_path: Path) -> None:
+    from PIL import Image
+
+    with Cell(load_scene(DATA / "sim3d" / "two_arms.json")) as cell:
+        timeline = _timeline(cell)
+        touch = Contact(0.4, "Left arm", "O1", "Right arm", None, False, -0.01, (0, 0, 1))
+        red, plain = render(cell, timeline, [Shot(0.4, touch), Shot(0.4)], tmp_path, seconds=False)
+    assert red.contact.startswith("collision at step 0.40: Left arm") and plain.contact == ""
+
+    def reds(path: Path) -> int:
+        pixels = Image.open(path).convert("RGB").get_flattened_data()
+        return sum(1 for r, g, b in pixels if r > 180 and g < 60 and b < 60)
+
+    assert reds(red.path) > 2000  # two arms in red
+    assert reds(plain.path) < reds(red.path) / 10  # and their colours back afterwards
 
 
 def test_a_keyframe_shows_the_cell_and_says_what_each_robot_does(tmp_path: Path) -> None:
     import matplotlib.image
 
     with Cell(load_scene(DATA / "sim3d" / "two_arms.json")) as cell:
-        (frame,) = render(cell, _timeline(cell), [0.4], tmp_path, seconds=False)
+        (frame,) = render(cell, _timeline(cell), [Shot(0.4)], tmp_path, seconds=False)
     assert frame.path == tmp_path / "keyframe_01.png"
     assert frame.doing == {"Left arm": "O1 transport A1 Left pallet -> Buffer",
                            "Right arm": "at home"}  # fmt: skip

@@ -43,14 +43,15 @@ def validate(
     A robot, machine or part that no plan could use is a warning (an error with --strict).
     """
     loaded = load_scene(scene)
-    out.print(
-        f"ok: {scene}: {len(loaded.robots)} robots, {len(loaded.machines)} machines, "
-        f"{len(loaded.workpieces)} workpieces"
-    )
+    reach, reached = validate_lines(loaded)  # the arms' reach: a scene that fails it is not ok
+    if reached:
+        out.print(
+            f"ok: {scene}: {len(loaded.robots)} robots, {len(loaded.machines)} machines, "
+            f"{len(loaded.workpieces)} workpieces"
+        )
     warned = scene_warnings(loaded)
     for problem in warned:
         err.print(f"warning: {scene}: {problem}", markup=False, soft_wrap=True)
-    reach, reached = validate_lines(loaded)
     for line in reach:
         (out if reached else err).print(line, markup=False, soft_wrap=True)
     if plan is not None:

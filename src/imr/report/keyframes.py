@@ -43,8 +43,8 @@ def _verdict(data: dict[str, Any]) -> str:
     margin = float(data.get("margin_m") or 0) * 100
     note = (
         f'<p class="note">Margin {margin:.0f} cm, {data.get("samples")} sampled instants, '
-        f"{data.get('wall_time')} s. Kinematics only: no dynamics, no gripper fingers, no "
-        "cables (docs/sim3d.md).</p>"
+        f"{float(data.get('wall_time') or 0):.1f} s. Kinematics only: no dynamics, no gripper "
+        "fingers, no cables (docs/sim3d.md).</p>"
     )
     return head + listing + note
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from imr.errors import UserError
+from imr.errors import ImrError, UserError
 from imr.files import write_text
 from imr.scene import load_scene
 from imr.scene.models import Scene
@@ -41,6 +41,14 @@ class Check3D:
     samples: int
     keyframes: list[Keyframe] = field(default_factory=list)
     wall_time: float = 0.0
+    #: the schedule's length now, and with the suggested zones (None: not worked out)
+    makespan: float | None = None
+    zoned_makespan: float | None = None
+
+    def zones(self) -> list[dict[str, Any]]:
+        """The suggested zones, each once."""
+        unique = {json.dumps(c.suggested_zone()): c.suggested_zone() for c in self.contacts}
+        return [z for z in unique.values() if z is not None]
 
     @property
     def ok(self) -> bool:
@@ -51,11 +59,17 @@ class Check3D:
         lines = [line for r in self.reach for line in r.lines()]
         lines += [f"error: {u}" for u in self.unplaced]
         lines += [c.line(self.seconds) for c in self.contacts]
-        zones = [
-            z
-            for z in dict.fromkeys(json.dumps(c.suggested_zone()) for c in self.contacts if c.zone)
+        unit = "s" if self.seconds else "steps"
+        cost = ""
+        if self.makespan is not None and self.zoned_makespan is not None:
+            cost = (
+                f"; with it the same plan takes {self.zoned_makespan:g} {unit} instead of "
+                f"{self.makespan:g}"
+            )
+        lines += [
+            f'suggested zone: {json.dumps(z)}  (add it to the scene\'s "zones"{cost})'
+            for z in self.zones()
         ]
-        lines += [f'suggested zone: {z}  (add it to the scene\'s "zones")' for z in zones]
         unreached = sum(len(r.problems) for r in self.reach)
         verdict = "passed" if self.ok else "FAILED"
         lines.append(
@@ -73,6 +87,9 @@ class Check3D:
             "samples": self.samples,
             "wall_time": round(self.wall_time, 3),
             "reach": [r.to_json() for r in self.reach],
+            "suggested_zones": self.zones(),
+            "makespan": self.makespan,
+            "zoned_makespan": self.zoned_makespan,
             "unplaced": self.unplaced,
             "contacts": [c.to_json() for c in self.contacts],
             "contact_lines": [c.line(self.seconds) for c in self.contacts],
@@ -102,10 +119,33 @@ def check_cell(
         contacts = find_contacts(cell, timeline, times, margin)
         frames = []
         if keyframes_to is not None:
-            frames = render(cell, timeline, instants(timeline, every), keyframes_to, seconds)
+            shots = instants(timeline, every, contacts)
+            frames = render(cell, timeline, shots, keyframes_to, seconds)
         result = Check3D(reach, unplaced(cell), contacts, seconds, margin, len(times), frames)
     result.wall_time = time.perf_counter() - started
     return result
+
+
+def zoned_makespan(
+    run_dir: Path, scene: Scene, zones: list[dict[str, Any]], summary: dict[str, Any]
+) -> float | None:
+    """How long the run's plan takes with the suggested zones added, with the run's solver
+    (a few seconds at most); None when it cannot be scheduled so."""
+    from imr.graph import build_graph
+    from imr.plan import load_plan
+    from imr.solvers import SolverOptions, solve
+
+    data = scene.model_dump(mode="json")
+    taken = {z["id"] for z in data.get("zones") or []}
+    data["zones"] = (data.get("zones") or []) + [z for z in zones if z["id"] not in taken]
+    zoned = type(scene).model_validate(data)
+    solver = str(summary.get("solver") or "fifo")
+    try:
+        plan = load_plan(run_dir / "plan.json", zoned)
+        solved = solve(build_graph(zoned, plan), solver, SolverOptions(time_limit=5.0))
+    except ImrError:
+        return None
+    return None if solved.schedule is None else float(solved.schedule.makespan)
 
 
 def check_run(
@@ -114,6 +154,10 @@ def check_run(
     """The 3D check of a run folder (`imr run --out`): writes check3d.json and, with
     `draw`, keyframes/keyframe_NN.png."""
     run_dir = Path(run_dir)
+    if not run_dir.exists():
+        raise UserError(f"{run_dir} does not exist: give the --out folder of a run")
+    if not run_dir.is_dir():
+        raise UserError(f"{run_dir} is a file, not a folder: give the --out folder of a run")
     for name in ("scene.json", "schedule.json"):
         if not (run_dir / name).is_file():
             raise UserError(
@@ -126,6 +170,12 @@ def check_run(
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise UserError(f"{run_dir}: schedule.json or summary.json is unreadable ({exc})") from None
     seconds = summary.get("time_unit") == "s"
+    if not draw:  # pictures of an earlier check would contradict this one
+        for stale in (run_dir / KEYFRAMES).glob("keyframe_*.png"):
+            stale.unlink()
     result = check_cell(scene, rows, seconds, margin, run_dir / KEYFRAMES if draw else None, every)
+    if result.zones() and (run_dir / "plan.json").is_file():
+        result.makespan = max((float(r["end"]) for r in rows), default=0.0)
+        result.zoned_makespan = zoned_makespan(run_dir, scene, result.zones(), summary)
     write_text(run_dir / RESULT, json.dumps(result.to_json(), indent=2, ensure_ascii=False) + "\n")
     return result

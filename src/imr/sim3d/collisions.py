@@ -41,18 +41,23 @@ class Contact:
     def line(self, seconds: bool) -> str:
         when = f"t = {self.time:.1f} s" if seconds else f"step {self.time:.2f}"
         gap = "overlap" if self.distance < 0 else f"come within {self.distance * 100:.1f} cm"
+        x, y, z = self.near
+        at = f"at ({x:.2f}, {y:.2f}, {z:.2f})"
         mine = self.what or "resting at home"
         if self.machine:
             return (
-                f"collision at {when}: {self.robot} ({mine}) and machine {self.other} "
-                f"{gap}; move the robot or the machine, or raise the machine's points"
+                f"collision at {when}: {self.robot} ({mine}) and machine {self.other} {gap} "
+                f"{at}; move the robot or the machine apart, or make the machine lower"
             )
         theirs = self.other_what or "resting at home"
-        text = f"collision at {when}: {self.robot} ({mine}) and {self.other} ({theirs}) {gap}"
+        text = f"collision at {when}: {self.robot} ({mine}) and {self.other} ({theirs}) {gap} {at}"
         if self.zone:
             return f"{text}; a zone of {' + '.join(self.zone)} would keep them apart"
         idle = self.robot if self.operation is None else self.other
-        return f"{text}; move {idle}'s base or turn its yaw: it is in the way at home"
+        return (
+            f"{text}; {idle} is in the way at its home pose: move its base away from that "
+            "point, or turn its yaw so that its home pose leans away from it"
+        )
 
     def suggested_zone(self) -> dict[str, Any] | None:
         if not self.zone:

@@ -1,16 +1,22 @@
-"""Keyframes: the cell rendered at chosen instants, each robot labelled with what it does,
-like the paper's keyframe figure. PyBullet's TinyRenderer draws on the CPU (no display);
-Pillow (which matplotlib brings) adds the labels and writes the PNG."""
+"""Keyframes: the cell rendered at chosen instants, each robot labelled with what it does
+and the parts drawn where they are (pictures only), like the paper's keyframe figure;
+the first instant of each contact too, its two bodies in red. PyBullet's TinyRenderer
+draws on the CPU (no display); Pillow (which matplotlib brings) adds the labels and writes
+the PNG."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from imr.errors import UserError
 from imr.sim3d.cell import Cell
-from imr.sim3d.motion import Timeline
+from imr.sim3d.collisions import Contact
+from imr.sim3d.geometry import Vec
+from imr.sim3d.motion import Motion, Timeline
 
 WIDTH, HEIGHT = 640, 420
 MAX_KEYFRAMES = 12
@@ -18,28 +24,60 @@ FOV = 45.0  # degrees, vertical
 CAPTION = 0.16  # of the height: the strip under the picture that says what each robot does
 
 
+MAX_EVERY = 200  # keyframes --every may ask for
+MAX_CONTACT_FRAMES = 6
+HIGHLIGHT = (0.9, 0.1, 0.1, 1.0)
+HIGHLIGHT_TEXT = "#c00000"
+
+
 @dataclass(frozen=True)
 class Keyframe:
-    """One rendered instant: its time, file, and what each robot was doing."""
+    """One rendered instant: its time, file, what each robot was doing, and the contact
+    it shows (its line), if it was drawn for one."""
 
     time: float
     path: Path
     doing: dict[str, str]
+    contact: str = ""
 
     def to_json(self) -> dict[str, Any]:
-        return {"time": round(self.time, 3), "file": self.path.name, "doing": self.doing}
+        return {
+            "time": round(self.time, 3),
+            "file": self.path.name,
+            "doing": self.doing,
+            "contact": self.contact,
+        }
+
+
+@dataclass(frozen=True)
+class Shot:
+    """An instant to draw, and the contact to show in red there."""
+
+    time: float
+    contact: Contact | None = None
 
 
 def instants(
-    timeline: Timeline, every: float | None = None, limit: int = MAX_KEYFRAMES
-) -> list[float]:
-    """When to draw: every `every` time units, or at each distinct operation start (a
-    third into its window, when the arm is at its first point), at most `limit`, spread
-    evenly."""
+    timeline: Timeline,
+    every: float | None = None,
+    contacts: Sequence[Contact] = (),
+    limit: int = MAX_KEYFRAMES,
+) -> list[Shot]:
+    """When to draw: the first instant of each contact (at most 6), and every `every` time
+    units, or else each distinct operation start (a third into its window, when the arm is
+    at its first point), at most `limit`, spread evenly."""
     ends = [m.times[-1] for ms in timeline.motions.values() for m in ms]
     horizon = max(ends, default=0.0)
-    if every is not None and every > 0:
-        chosen = [i * every for i in range(int(horizon / every) + 1)]
+    if every is not None:
+        if every <= 0:
+            raise UserError(f"--every must be more than 0, not {every:g}")
+        count = int(horizon / every + 1e-9) + 1
+        if count > MAX_EVERY:
+            raise UserError(
+                f"--every {every:g} would draw {count} keyframes over "
+                f"{horizon:g}; at most {MAX_EVERY}: give a larger --every"
+            )
+        chosen = [i * every for i in range(count)]
     else:
         first: dict[float, float] = {}
         for ms in timeline.motions.values():
@@ -47,31 +85,42 @@ def instants(
                 start, length = m.times[0], m.times[-1] - m.times[0]
                 first[start] = min(first.get(start, math.inf), length)
         chosen = [s + d / 3 for s, d in sorted(first.items())]
-    if len(chosen) > limit:
-        step = (len(chosen) - 1) / (limit - 1)
-        chosen = [chosen[round(i * step)] for i in range(limit)]
-    return chosen
+        if len(chosen) > limit:
+            step = (len(chosen) - 1) / (limit - 1)
+            chosen = [chosen[round(i * step)] for i in range(limit)]
+    shots = [Shot(t) for t in chosen] + [Shot(c.time, c) for c in contacts[:MAX_CONTACT_FRAMES]]
+    return sorted(shots, key=lambda s: (s.time, s.contact is not None))
 
 
 def _camera(cell: Cell) -> tuple[list[float], list[float]]:
-    """A view from above and a little to the side, on the side where most arms stand, far
-    enough for the whole cell (machines and arms a metre up) to fit the picture."""
-    boxes = [(*b.centre, b.top) for b in cell.boxes.values()]
-    bases = [a.base for a in cell.arms.values()]
-    points = boxes + bases + [(x, y, z + 0.9) for x, y, z in bases]
-    lows = [(*b.centre, 0.0) for b in cell.boxes.values()]
-    every = points + lows
-    low = [min(p[k] for p in every) for k in range(3)]
-    high = [max(p[k] for p in every) for k in range(3)]
+    """A fixed view, as the 2D drawing: from the -y side and above, +x to the right, far
+    enough that every machine and every arm (a metre above its base) fits the picture."""
+    corners: list[Vec] = []
+    for b in cell.boxes.values():
+        for dx in (-0.5, 0.5):
+            for dy in (-0.5, 0.5):
+                x, y = b.centre[0] + dx * b.size[0], b.centre[1] + dy * b.size[1]
+                corners += [(x, y, 0.0), (x, y, b.top)]
+    for a in cell.arms.values():
+        corners += [
+            (a.base[0] + dx, a.base[1] + dy, z)
+            for dx in (-0.3, 0.3)
+            for dy in (-0.3, 0.3)
+            for z in (0.0, a.base[2] + 1.0)
+        ]
+    low = [min(c[k] for c in corners) for k in range(3)]
+    high = [max(c[k] for c in corners) for k in range(3)]
     centre = [(lo + hi) / 2 for lo, hi in zip(low, high, strict=True)]
-    radius = max(0.5, math.dist(low, high) / 2)
-    behind = sum(1 if b[1] > centre[1] else -1 for b in bases)
-    yaw = 160.0 if behind > 0 else -20.0  # yaw 0: the camera at -y, looking along +y
-    distance = radius / math.sin(math.radians(FOV / 2)) * 0.8
+    distance = max(1.0, math.dist(low, high) / 2)
     pb = cell.pb
-    view = pb.computeViewMatrixFromYawPitchRoll(centre, distance, yaw, -35, 0, 2)
-    projection = pb.computeProjectionMatrixFOV(FOV, WIDTH / HEIGHT, 0.05, 30)
-    return list(view), list(projection)
+    projection = list(pb.computeProjectionMatrixFOV(FOV, WIDTH / HEIGHT, 0.05, 50))
+    for _ in range(30):  # step back until every corner is inside the picture
+        view = list(pb.computeViewMatrixFromYawPitchRoll(centre, distance, 0, -40, 0, 2))
+        pixels = [_pixel(c, view, projection) for c in corners]
+        if all(8 <= x <= WIDTH - 8 and 8 <= y <= HEIGHT - 8 for x, y in pixels):
+            break
+        distance *= 1.08
+    return view, projection
 
 
 def _pixel(
@@ -87,8 +136,84 @@ def _pixel(
     return (clip[0] / w + 1) / 2 * WIDTH, (1 - clip[1] / w) / 2 * HEIGHT
 
 
+PART_HALF = (0.06, 0.06, 0.01)  # metres: a part drawn as a plate (pictures only)
+PART_RGBA = (0.85, 0.45, 0.1, 1.0)
+
+
+def _part_places(timeline: Timeline, t: float, tips: dict[str, Vec]) -> dict[str, Vec]:
+    """Where each moved part is at time t: on its pick point until the arm takes it, at
+    the tool's tip while carried, on its place point after. Parts no transport moves are
+    not drawn (nothing says which place they hold)."""
+    moves: dict[str, list[Motion]] = {}
+    for ms in timeline.motions.values():
+        for m in ms:
+            if m.window.machine_2 is not None:
+                moves.setdefault(m.window.workpiece, []).append(m)
+    where: dict[str, Vec] = {}
+    for part, ms in moves.items():
+        ms.sort(key=lambda m: m.times[0])
+        where[part] = ms[0].targets[1].xyz
+        for m in ms:
+            if t < m.times[0]:
+                break
+            if t < m.times[2]:
+                where[part] = m.targets[1].xyz  # not picked yet
+            elif t < m.times[5] and m.window.robot in tips:
+                where[part] = tips[m.window.robot]  # in the gripper
+            else:
+                where[part] = m.targets[4].xyz
+    return where
+
+
+def _draw_parts(cell: Cell, timeline: Timeline, t: float, bodies: dict[str, int]) -> None:
+    pb = cell.pb
+    tips = {r: cell.tool_tip(arm)[0] for r, arm in cell.arms.items()}
+    for part, (x, y, z) in _part_places(timeline, t, tips).items():
+        if part not in bodies:
+            look = pb.createVisualShape(
+                pb.GEOM_BOX, halfExtents=PART_HALF, rgbaColor=PART_RGBA, physicsClientId=cell.client
+            )
+            bodies[part] = pb.createMultiBody(0, -1, look, physicsClientId=cell.client)
+        pb.resetBasePositionAndOrientation(
+            bodies[part], (x, y, z - 0.012), (0, 0, 0, 1), physicsClientId=cell.client
+        )
+
+
+def _highlight(cell: Cell, contact: Contact | None) -> list[tuple[int, int, Any]]:
+    """Paint the two bodies of a contact red; returns what to paint back."""
+    if contact is None:
+        return []
+    bodies = [cell.arms[contact.robot].body]
+    bodies.append(
+        cell.machine_bodies[contact.other] if contact.machine else cell.arms[contact.other].body
+    )
+    saved = []
+    for body in bodies:
+        for shape in cell.pb.getVisualShapeData(body, physicsClientId=cell.client):
+            saved.append((body, shape[1], shape[7]))
+            cell.pb.changeVisualShape(
+                body, shape[1], rgbaColor=HIGHLIGHT, physicsClientId=cell.client
+            )
+    return saved
+
+
+def _restore(cell: Cell, saved: list[tuple[int, int, Any]]) -> None:
+    for body, link, rgba in saved:
+        cell.pb.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=cell.client)
+
+
+def _top(cell: Cell, arm: Any) -> Vec:
+    """The arm's highest link: where its label is seen, over whatever stands in front."""
+    pb, highest = cell.pb, arm.base
+    for link in range(pb.getNumJoints(arm.body, physicsClientId=cell.client)):
+        where = pb.getLinkState(arm.body, link, physicsClientId=cell.client)[4]
+        if where[2] > highest[2]:
+            highest = (float(where[0]), float(where[1]), float(where[2]))
+    return highest
+
+
 def render(
-    cell: Cell, timeline: Timeline, times: list[float], folder: Path, seconds: bool
+    cell: Cell, timeline: Timeline, shots: Sequence[Shot], folder: Path, seconds: bool
 ) -> list[Keyframe]:
     """Draw each instant to folder/keyframe_NN.png and return what was drawn."""
     import numpy as np
@@ -101,8 +226,12 @@ def render(
     font, bold = ImageFont.load_default(size=11), ImageFont.load_default(size=13)
     strip = round(HEIGHT * CAPTION / (1 - CAPTION))
     frames = []
-    for n, t in enumerate(times, 1):
+    parts: dict[str, int] = {}
+    for n, shot in enumerate(shots, 1):
+        t = shot.time
         timeline.move_to(t)
+        _draw_parts(cell, timeline, t, parts)
+        painted = _highlight(cell, shot.contact)
         _, _, rgba, _, _ = cell.pb.getCameraImage(
             WIDTH,
             HEIGHT,
@@ -112,6 +241,7 @@ def render(
             lightDirection=[0.6, -0.4, 1.0],
             physicsClientId=cell.client,
         )
+        _restore(cell, painted)
         pixels = np.reshape(np.asarray(rgba, dtype=np.uint8), (HEIGHT, WIDTH, 4))[:, :, :3]
         image = Image.new("RGB", (WIDTH, HEIGHT + strip), "white")
         image.paste(Image.fromarray(pixels), (0, 0))
@@ -123,17 +253,19 @@ def render(
         for robot, arm in cell.arms.items():
             motion = timeline.doing(robot, t)
             doing[robot] = motion.window.label() if motion else "at home"
-            x, y = _pixel(
-                (arm.base[0], arm.base[1], max(arm.base[2] - 0.05, 0.0)), view, projection
-            )
-            _label(draw, (x, y + 8), robot, font, "#fff3b0")
+            x, y = _pixel(_top(cell, arm), view, projection)
+            _label(draw, (x, y - 12), robot, font, "#fff3b0")
         when = f"t = {t:.1f} s" if seconds else f"step {t:.2f}"
         draw.text((8, 6), when, fill="black", font=bold)
+        line = shot.contact.line(seconds) if shot.contact else ""
+        if shot.contact is not None:
+            what = f"{shot.contact.robot} and {shot.contact.other} touch (in red)"
+            draw.text((8, 24), what, fill=HIGHLIGHT_TEXT, font=bold)
         for k, (robot, what) in enumerate(doing.items()):
             draw.text((8, HEIGHT + 4 + 14 * k), f"{robot}: {what}", fill="#222", font=font)
         path = folder / f"keyframe_{n:02d}.png"
         image.save(path, optimize=False)
-        frames.append(Keyframe(t, path, doing))
+        frames.append(Keyframe(t, path, doing, line))
     return frames
 
 

@@ -87,26 +87,34 @@ class RobotReach:
 
 
 def _reason(cell: Cell, arm: Arm, target: Target, distance: float) -> str | None:
-    """Why the arm cannot reach `target`, or None when it can."""
+    """Why the arm cannot reach `target`, and what would help; None when it can."""
     reach = arm.model.reach
-    hopeless = reach is not None and distance > reach + arm.model.tool_length + SHOULDER
+    tool = arm.model.tool_length
+    hopeless = reach is not None and distance > reach + tool + SHOULDER
     found = None if hopeless else cell.solve(arm, target)  # IK could not get there anyway
     if found is not None and found.reached:
         return None
-    if reach is not None and distance > reach + arm.model.tool_length:
+    out = math.hypot(target.xyz[0] - arm.base[0], target.xyz[1] - arm.base[1])
+    up = target.xyz[2] - arm.base[2]
+    where = f"{out:.2f} m out from the base and {up:+.2f} m above it"
+    if reach is not None and distance > reach + tool:
+        with_tool = f" (with the tool, {reach + tool:.2f} m)" if tool else ""
+        closer = distance - (reach + tool) + 0.05
         return (
             f"{distance:.2f} m from its base, beyond the {arm.model.title}'s reach of "
-            f"{reach:.2f} m (with the tool, {reach + arm.model.tool_length:.2f} m)"
+            f"{reach:.2f} m{with_tool}: move the base at least {closer:.2f} m towards it, "
+            "or leave the machine out of the workspace"
         )
     assert found is not None
     if found.error <= 0.005:
         return (
-            f"reachable only with the tool tilted {found.angle:.0f} degrees from the "
-            "direction asked (straight down unless the point gives rx, ry, rz)"
+            f"reachable only with the tool tilted {found.angle:.0f} degrees from the direction "
+            f"asked (straight down unless the point gives rx, ry, rz); it is {where}"
         )
     return (
-        f"{distance:.2f} m from its base; the nearest pose the arm finds leaves the tool "
-        f"{found.error * 100:.1f} cm away"
+        f"the nearest pose the arm finds leaves the tool {found.error * 100:.1f} cm away; it "
+        f"is {where}: a point close to the base or far above or below it is out of a "
+        "tool-down pose, so move the base or change its height"
     )
 
 
