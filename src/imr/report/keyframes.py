@@ -39,6 +39,18 @@ def _verdict(data: dict[str, Any]) -> str:
     lines = [esc(line) for line in contacts] + [
         esc(f"{p.get('robot')} cannot reach {p.get('point')}: {p.get('reason')}") for p in unreached
     ]
+    unit = "s" if data.get("seconds") else "steps"
+    before, after = data.get("makespan"), data.get("zoned_makespan")
+    cost = (
+        f"; with it the same plan takes {after:g} {unit} instead of {before:g}"
+        if isinstance(before, int | float) and isinstance(after, int | float)
+        else ""
+    )
+    lines += [
+        f"suggested zone: <code>{esc(json.dumps(z))}</code> (add it to the scene's "
+        f'"zones"{esc(cost)})'
+        for z in data.get("suggested_zones") or []
+    ]
     listing = "<ul>" + "".join(f"<li>{line}</li>" for line in lines) + "</ul>" if lines else ""
     margin = float(data.get("margin_m") or 0) * 100
     note = (
@@ -72,6 +84,8 @@ def _frames(run_dir: Path, data: dict[str, Any]) -> str:
         t = float(frame.get("time") or 0)
         when = f"t = {t:.1f} s" if unit == "s" else f"step {t:.2f}"
         doing = "; ".join(f"{r}: {what}" for r, what in (frame.get("doing") or {}).items())
+        if frame.get("contact"):
+            doing = f"{frame['contact']} (in red). {doing}"
         figures.append(
             f'<figure class="keyframe"><img src="{data_uri(path)}" alt="{esc(when)}: '
             f'{esc(doing)}" width="640" height="420"><figcaption><b>{esc(when)}</b> '
