@@ -96,3 +96,19 @@ def test_reach_says_what_the_workspace_leaves_out() -> None:
         "reach: R (Franka Panda) really reaches: Table",
         "reach:   it also reaches Table, which its workspace does not list",
     ]
+
+
+def test_an_arm_from_a_urdf_path_reaches_with_its_last_link() -> None:
+    import pybullet_data
+
+    urdf = f"{pybullet_data.getDataPath()}/kuka_iiwa/model.urdf"
+    with Cell(_cell_scene(urdf, (0.5, 0.0, 0.5))) as near:
+        arm = near.arms["R"]
+        assert arm.model.reach is None and arm.model.tool_length == 0.0
+        assert arm.tool == 6  # the last link
+        (answer,) = check_reach(near)
+        assert answer.reaches == ("Table",)
+        assert not near.solve(arm, Target("far", (2.0, 0.0, 0.5))).reached
+    with Cell(_cell_scene(urdf, (2.0, 0.0, 0.5))) as far:
+        (answer,) = check_reach(far)
+    assert "the nearest pose the arm finds leaves the tool" in answer.problems[0].reason
