@@ -7,6 +7,8 @@ import json
 from typing import Any
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from imr.api import plan_task, schedule
 from imr.graph.export import schedule_rows
@@ -58,3 +60,41 @@ def test_an_arm_sweeping_through_another_machine_is_named() -> None:
     hits = [c for c in result.contacts if c.machine]
     assert hits and all(c.other == "Crate" and c.robot == "Left arm" for c in hits)
     assert "and machine Crate" in hits[0].line(False)
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    gap=st.floats(0.2, 0.7),
+    buffer_y=st.floats(-0.15, 0.15),
+    height=st.sampled_from([0.3, 0.4, 0.5]),
+    model=st.sampled_from(["kuka_iiwa", "panda"]),
+)
+def test_on_random_two_arm_cells_every_suggested_zone_keeps_its_operations_apart(
+    gap: float, buffer_y: float, height: float, model: str
+) -> None:
+    """Each contact names operations that run at its time; adding the zones the check
+    suggests, the two operations of each such contact never overlap again."""
+    data = json.loads((DATA / "sim3d" / "two_arms.json").read_text())
+    for robot, x in zip(data["robots"], (-gap, gap), strict=True):
+        robot["position"] = [x, 0.0]
+        robot["arm"].update(model=model, height=height)
+    data["machines"][2]["position"] = [0.0, buffer_y]
+    data["machines"][2]["points"]["Place_Point"] = [0.0, buffer_y, 0.62]
+    scene, rows = _rows(data)
+    windows = {r["operation"]: (r["start"], r["end"]) for r in rows}
+    result = check_cell(scene, rows, seconds=False)
+    for c in result.contacts:
+        for op in (c.operation, c.other_operation):
+            if op is not None:
+                assert windows[op][0] <= c.time <= windows[op][1]
+    pairs = [(c.operation, c.other_operation) for c in result.contacts if c.zone]
+    if not pairs:
+        return
+    data["zones"] = [c.suggested_zone() for c in result.contacts if c.zone]
+    data["zones"] = list({z["id"]: z for z in data["zones"]}.values())
+    _, again = _rows(data)
+    windows = {r["operation"]: (r["start"], r["end"]) for r in again}
+    for a, b in pairs:
+        assert a is not None and b is not None
+        (s1, e1), (s2, e2) = windows[a], windows[b]
+        assert e1 <= s2 or e2 <= s1, (a, b, windows)
