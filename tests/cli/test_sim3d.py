@@ -44,7 +44,8 @@ def test_check3d_fails_on_a_collision_with_one_line_per_contact(tmp_path: Path) 
     assert len(contacts) == 1
     assert "O1 transport A1 Left pallet -> Buffer" in contacts[0]
     assert "O2 transport B1 Right pallet -> Buffer" in contacts[0]
-    assert "overlap at (" in contacts[0]  # where they meet
+    assert " (closest at step 0." in contacts[0] and " overlap by " in contacts[0]
+    assert " cm at (" in contacts[0]  # where they meet
     zone = 'suggested zone: {"id": "zone Buffer", "machines": ["Buffer"]}'
     assert f'{zone}  (add it to the scene\'s "zones"; with it the same plan takes 2 steps' in (
         result.stderr
@@ -82,8 +83,8 @@ def test_validate_lists_each_unreachable_point_and_exits_1(tmp_path: Path) -> No
     assert "an arm cannot reach a point of its workspace" in result.stderr
     assert "ok:" not in result.output  # a scene an arm cannot work is not ok
     assert (
-        "1.36 m from its base, beyond the KUKA LBR iiwa 7's reach of 0.80 m (with the tool, "
-        "0.90 m): move the base at least 0.51 m towards it"
+        "1.35 m from its shoulder, beyond the KUKA LBR iiwa 7's reach of 0.80 m (with the "
+        "tool, 0.90 m): move the base at least 0.50 m towards it"
     ) in result.output
     ok = _invoke("validate", str(examples.example_file("polishing-3d", "scene.json")))
     assert ok.exit_code == 0, ok.output
@@ -119,3 +120,22 @@ def test_check3d_on_a_folder_that_is_no_run(tmp_path: Path) -> None:
     (tmp_path / "scene.json").write_text("{}")
     a_file = _invoke("check3d", str(tmp_path / "scene.json"))
     assert a_file.exit_code == 1 and "is a file, not a folder" in a_file.stderr
+
+
+def test_check3d_on_broken_run_files_says_which(tmp_path: Path) -> None:
+    (tmp_path / "scene.json").write_text(TWO_ARMS.read_text())
+    for schedule, summary in (
+        ('{"schedule": 5}', "{}"),
+        ('{"schedule": []}', "[]"),
+        ("{not json", "{}"),
+    ):
+        (tmp_path / "schedule.json").write_text(schedule)
+        (tmp_path / "summary.json").write_text(summary)
+        result = _invoke("check3d", str(tmp_path))
+        assert result.exit_code == 1, result.output
+        assert "schedule.json" in result.stderr and "Traceback" not in result.output
+    (tmp_path / "schedule.json").write_text('{"schedule": [{"operation": "O1", "start": 0}]}')
+    (tmp_path / "summary.json").write_text("{}")
+    result = _invoke("check3d", str(tmp_path))
+    assert result.exit_code == 1
+    assert "schedule.json: schedule[0]: 'start' and 'end' must be numbers" in result.stderr

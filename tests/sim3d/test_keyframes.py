@@ -51,8 +51,11 @@ def test_a_contact_frame_paints_both_bodies_red_and_then_back(tmp_path: Path) ->
     assert red.contact.startswith("collision at step 0.40: Left arm") and plain.contact == ""
 
     def reds(path: Path) -> int:
-        pixels = Image.open(path).convert("RGB").get_flattened_data()
-        return sum(1 for r, g, b in pixels if r > 180 and g < 60 and b < 60)
+        import numpy as np
+
+        rgb = np.asarray(Image.open(path).convert("RGB"), dtype=int)
+        red = (rgb[..., 0] > 180) & (rgb[..., 1] < 60) & (rgb[..., 2] < 60)
+        return int(red.sum())
 
     assert reds(red.path) > 2000  # two arms in red
     assert reds(plain.path) < reds(red.path) / 10  # and their colours back afterwards
@@ -64,8 +67,10 @@ def test_a_keyframe_shows_the_cell_and_says_what_each_robot_does(tmp_path: Path)
     with Cell(load_scene(DATA / "sim3d" / "two_arms.json")) as cell:
         (frame,) = render(cell, _timeline(cell), [Shot(0.4)], tmp_path, seconds=False)
     assert frame.path == tmp_path / "keyframe_01.png"
-    assert frame.doing == {"Left arm": "O1 transport A1 Left pallet -> Buffer",
-                           "Right arm": "at home"}  # fmt: skip
+    assert frame.doing == {
+        "Left arm": "O1 transport A1 Left pallet -> Buffer",
+        "Right arm": "at home",
+    }
     pixels = matplotlib.image.imread(frame.path)[..., :3]
     assert pixels.shape[:2] == (round(HEIGHT / (1 - CAPTION)), WIDTH)
     picture = pixels[: HEIGHT - 20]

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from imr.errors import SceneError
 from imr.scene.models import Scene
 from imr.sim3d.arms import BUNDLED
 from imr.sim3d.cell import Cell
@@ -83,7 +85,10 @@ def test_reach_lists_unreachable_points_with_distance_and_reason() -> None:
     lines = answer.lines()
     assert lines[0] == "R (UFactory xArm 6) really reaches: no machine"
     assert "R cannot reach Table.Place_Point at (1.50, 0.00, 0.50)" in lines[1]
-    assert "1.51 m from its base, beyond the UFactory xArm 6's reach of 0.70 m" in lines[1]
+    assert (
+        "1.50 m from its shoulder, beyond the UFactory xArm 6's reach of 0.70 m (with the "
+        "tool, 0.80 m): move the base at least 0.75 m towards it" in lines[1]
+    )
 
 
 def test_reach_says_what_the_workspace_leaves_out() -> None:
@@ -112,3 +117,47 @@ def test_an_arm_from_a_urdf_path_reaches_with_its_last_link() -> None:
     with Cell(_cell_scene(urdf, (2.0, 0.0, 0.5))) as far:
         (answer,) = check_reach(far)
     assert "the nearest pose the arm finds leaves the tool" in answer.problems[0].reason
+
+
+def test_a_point_high_above_the_base_says_to_raise_it() -> None:
+    with Cell(_cell_scene("panda", (0.05, 0.0, 2.5))) as high:
+        (answer,) = check_reach(high)
+    reason = answer.problems[0].reason
+    assert reason.startswith("1.87 m from its shoulder, beyond the Franka Panda's reach")
+    assert reason.endswith("raise the base by at least 1.06 m")
+
+
+def test_the_base_is_turned_by_its_yaw_and_the_tool_hangs_past_the_flange() -> None:
+    import pybullet as pb
+
+    data = _cell_scene("kuka_iiwa").model_dump(mode="json")
+    data["robots"][0]["arm"]["yaw"] = 90
+    with Cell(Scene.model_validate(data)) as turned:
+        arm = turned.arms["R"]
+        _, orientation = pb.getBasePositionAndOrientation(arm.body, physicsClientId=turned.client)
+        assert pb.getEulerFromQuaternion(orientation)[2] == pytest.approx(math.pi / 2)
+        turned.set(arm, arm.home)
+        tip, axis = turned.tool_tip(arm)
+        assert tip == pytest.approx((0.0, 0.15, 0.3 + 0.6), abs=0.005)  # ahead is +y now
+        frame = pb.getLinkState(
+            arm.body, arm.tool, computeForwardKinematics=True, physicsClientId=turned.client
+        )
+        matrix = pb.getMatrixFromQuaternion(frame[5])
+        along_z = (matrix[2], matrix[5], matrix[8])
+        expected = [p + 0.10 * a for p, a in zip(frame[4], along_z, strict=True)]
+        assert tip == pytest.approx(expected)
+        assert axis == pytest.approx((0.0, 0.0, -1.0), abs=0.01)
+
+
+def test_an_arm_file_that_does_not_load_is_a_scene_error(tmp_path: Path) -> None:
+    broken = tmp_path / "broken.urdf"
+    broken.write_text("this is not a robot")
+    still = tmp_path / "still.urdf"
+    still.write_text(
+        '<robot name="post"><link name="base"><visual><geometry><box size="0.1 '
+        '0.1 0.5"/></geometry></visual></link></robot>'
+    )
+    with pytest.raises(SceneError, match=r"robots\[0\]\.arm\.model: cannot load the arm"):
+        Cell(_cell_scene(str(broken)))
+    with pytest.raises(SceneError, match="has no joints that move"):
+        Cell(_cell_scene(str(still)))

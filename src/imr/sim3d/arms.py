@@ -16,8 +16,9 @@ class ArmModel:
     `urdf` is relative to PyBullet's data folder for bundled arms, a path otherwise.
     `tool_link` is the link whose frame the tool hangs from (None: the last link);
     `tool_length` is how far the tool's tip is beyond that frame, along its z axis (a
-    gripper or a spindle on a bare flange). `reach` is the data sheet's reach in metres,
-    used only to explain why a point is out of reach.
+    gripper or a spindle on a bare flange). `reach` is the data sheet's reach in metres from
+    the shoulder, `shoulder` metres above the base, used only to explain why a point is out
+    of reach (and to skip IK on points far beyond it).
     """
 
     name: str
@@ -27,14 +28,15 @@ class ArmModel:
     tool_length: float
     reach: float | None
     title: str
+    shoulder: float = 0.0  # metres from the base up to the shoulder, where reach is measured
 
 
 BUNDLED: dict[str, ArmModel] = {
     m.name: m
     for m in (
-        ArmModel("kuka_iiwa", "kuka_iiwa/model.urdf", True, 6, 0.10, 0.80, "KUKA LBR iiwa 7"),
-        ArmModel("xarm6", "xarm/xarm6_robot.urdf", True, 6, 0.10, 0.70, "UFactory xArm 6"),
-        ArmModel("panda", "franka_panda/panda.urdf", True, 11, 0.0, 0.855, "Franka Panda"),
+        ArmModel("kuka_iiwa", "kuka_iiwa/model.urdf", True, 6, 0.10, 0.80, "KUKA LBR iiwa 7", 0.34),
+        ArmModel("xarm6", "xarm/xarm6_robot.urdf", True, 6, 0.10, 0.70, "UFactory xArm 6", 0.267),
+        ArmModel("panda", "franka_panda/panda.urdf", True, 11, 0.0, 0.855, "Franka Panda", 0.333),
     )
 }
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from types import TracebackType
 from typing import Any
 
+from imr.errors import Problem, SceneError
 from imr.scene.models import Scene
 from imr.sim3d import pybullet
 from imr.sim3d.arms import ArmModel, arm_model
@@ -112,7 +113,8 @@ class Cell:
         index = next(i for i, r in enumerate(scene.robots) if r.id == robot_id)
         robot = scene.robots[index]
         assert robot.arm is not None
-        model = arm_model(robot.arm.model, f"robots[{index}].arm.model")
+        where = f"robots[{index}].arm.model"
+        model = arm_model(robot.arm.model, where)
         base, yaw = base_pose(robot)
         path = model.urdf
         if model.bundled:
@@ -121,9 +123,18 @@ class Cell:
             path = f"{pybullet_data.getDataPath()}/{model.urdf}"
         if base[2] > 0:
             self._add_pedestal(base)
-        body = pb.loadURDF(
-            path, base, _quaternion((0.0, 0.0, yaw)), useFixedBase=True, physicsClientId=self.client
-        )
+        try:
+            body = pb.loadURDF(
+                path,
+                base,
+                _quaternion((0.0, 0.0, yaw)),
+                useFixedBase=True,
+                physicsClientId=self.client,
+            )
+        except pb.error as exc:
+            raise SceneError(
+                "scene", [Problem(where, f"cannot load the arm {path!r} ({exc})")]
+            ) from None
         joints, lower, upper = [], [], []
         for j in range(pb.getNumJoints(body, physicsClientId=self.client)):
             info = pb.getJointInfo(body, j, physicsClientId=self.client)
@@ -134,6 +145,8 @@ class Cell:
                 joints.append(j)
                 lower.append(lo)
                 upper.append(hi)
+        if not joints:
+            raise SceneError("scene", [Problem(where, f"the arm {path!r} has no joints that move")])
         last = pb.getNumJoints(body, physicsClientId=self.client) - 1
         tool = model.tool_link if model.tool_link is not None else last
         arm = Arm(robot_id, model, body, joints, lower, upper, tool, base, yaw)

@@ -111,10 +111,11 @@ def check_cell(
             "no robot names an arm model, so there is nothing to check in 3D: give a robot "
             '"arm": {"model": "kuka_iiwa", "height": 0.0, "yaw": 0} (docs/sim3d.md)'
         )
+    schedule = windows(rows)  # a malformed row is named before anything is built
     started = time.perf_counter()
     with Cell(scene) as cell:
         reach = check_reach(cell)
-        timeline = Timeline(cell, plan_motions(cell, windows(rows)))
+        timeline = Timeline(cell, plan_motions(cell, schedule))
         times = timeline.sample_times()
         contacts = find_contacts(cell, timeline, times, margin)
         frames = []
@@ -169,6 +170,11 @@ def check_run(
         summary = json.loads((run_dir / "summary.json").read_text())
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise UserError(f"{run_dir}: schedule.json or summary.json is unreadable ({exc})") from None
+    if not isinstance(rows, list) or not isinstance(summary, dict):
+        raise UserError(
+            f"{run_dir}: schedule.json needs a 'schedule' list and summary.json an "
+            "object (write them again with imr run --out)"
+        )
     seconds = summary.get("time_unit") == "s"
     if not draw:  # pictures of an earlier check would contradict this one
         for stale in (run_dir / KEYFRAMES).glob("keyframe_*.png"):

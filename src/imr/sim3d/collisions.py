@@ -1,7 +1,7 @@
 """Contacts along the schedule: arms set to where they are at each sampled time, then every
 pair of arms, and every arm with every machine it is not working on, measured against a
-margin. Contacts of the same two things during the same two operations are one contact,
-reported at its first time with its smallest distance.
+margin. Contacts of the same two things during the same two operations are one contact:
+when it begins, and when and where the two come closest.
 
 A contact between two working arms comes with the zone that would keep them apart: the
 machines both operations work on, or else the machine of each nearest the contact. A zone
@@ -11,7 +11,7 @@ is entered by one robot at a time, so the solver can no longer overlap the two o
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import combinations
 from typing import Any
 
@@ -19,14 +19,14 @@ from imr.sim3d.cell import Cell
 from imr.sim3d.motion import Motion, Timeline
 
 MARGIN = 0.02  # metres: closer than this is a contact
-BASE_RADIUS = 0.4  # metres: room for the base and shoulder beyond the data sheet's reach
+BASE_RADIUS = 0.5  # metres: room for the base, the shoulder and the links' own thickness
 
 
 @dataclass(frozen=True)
 class Contact:
     """Two things closer than the margin: two arms, or an arm and a machine."""
 
-    time: float
+    time: float  # when they first come closer than the margin
     robot: str
     operation: str | None  # None: the robot rests at home
     other: str  # a robot's or a machine's id
@@ -37,10 +37,24 @@ class Contact:
     zone: tuple[str, ...] = ()  # machines of a zone that would keep the two apart
     what: str = ""
     other_what: str = ""
+    closest: float | None = None  # when they come closest (`distance`, at `near`)
+
+    @property
+    def worst(self) -> float:
+        return self.time if self.closest is None else self.closest
 
     def line(self, seconds: bool) -> str:
-        when = f"t = {self.time:.1f} s" if seconds else f"step {self.time:.2f}"
-        gap = "overlap" if self.distance < 0 else f"come within {self.distance * 100:.1f} cm"
+        def at_time(t: float) -> str:
+            return f"t = {t:.1f} s" if seconds else f"step {t:.2f}"
+
+        when = at_time(self.time)
+        if self.worst != self.time:
+            when += f" (closest at {at_time(self.worst)})"
+        gap = (
+            f"overlap by {-self.distance * 100:.1f} cm"
+            if self.distance < 0
+            else f"come within {self.distance * 100:.1f} cm"
+        )
         x, y, z = self.near
         at = f"at ({x:.2f}, {y:.2f}, {z:.2f})"
         mine = self.what or "resting at home"
@@ -67,6 +81,7 @@ class Contact:
     def to_json(self) -> dict[str, Any]:
         return {
             "time": round(self.time, 3),
+            "closest_time": round(self.worst, 3),
             "robot": self.robot,
             "operation": self.operation,
             "other": self.other,
@@ -85,12 +100,12 @@ def _zone(
         return ()
     shared = [m for m in a.window.machines if m in b.window.machines]
     if shared:
-        return tuple(dict.fromkeys(shared))
+        return tuple(sorted(set(shared)))
 
     def nearest(motion: Motion) -> str:
         return min(motion.window.machines, key=lambda m: math.dist(cell.boxes[m].centre, near[:2]))
 
-    return tuple(dict.fromkeys([nearest(a), nearest(b)]))
+    return tuple(sorted({nearest(a), nearest(b)}))
 
 
 def _within(cell: Cell, robot: str, margin: float) -> float:
@@ -167,21 +182,8 @@ def _keep(
     distance, near = hit
     key = (robot, mine.window.op if mine else None, other, theirs.window.op if theirs else None)
     if key in found:
-        if distance < found[key].distance:
-            first = found[key]
-            found[key] = Contact(
-                first.time,
-                first.robot,
-                first.operation,
-                first.other,
-                first.other_operation,
-                machine,
-                distance,
-                first.near,
-                first.zone,
-                first.what,
-                first.other_what,
-            )
+        if distance < found[key].distance:  # closer: keep when and where
+            found[key] = replace(found[key], distance=distance, near=tuple(near), closest=t)
         return
     found[key] = Contact(
         t,

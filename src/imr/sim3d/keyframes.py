@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from imr.errors import UserError
-from imr.sim3d.cell import Cell
+from imr.sim3d.cell import Arm, Cell
 from imr.sim3d.collisions import Contact
 from imr.sim3d.geometry import Vec
 from imr.sim3d.motion import Motion, Timeline
@@ -88,7 +88,7 @@ def instants(
         if len(chosen) > limit:
             step = (len(chosen) - 1) / (limit - 1)
             chosen = [chosen[round(i * step)] for i in range(limit)]
-    shots = [Shot(t) for t in chosen] + [Shot(c.time, c) for c in contacts[:MAX_CONTACT_FRAMES]]
+    shots = [Shot(t) for t in chosen] + [Shot(c.worst, c) for c in contacts[:MAX_CONTACT_FRAMES]]
     return sorted(shots, key=lambda s: (s.time, s.contact is not None))
 
 
@@ -202,7 +202,7 @@ def _restore(cell: Cell, saved: list[tuple[int, int, Any]]) -> None:
         cell.pb.changeVisualShape(body, link, rgbaColor=rgba, physicsClientId=cell.client)
 
 
-def _top(cell: Cell, arm: Any) -> Vec:
+def _top(cell: Cell, arm: Arm) -> Vec:
     """The arm's highest link: where its label is seen, over whatever stands in front."""
     pb, highest = cell.pb, arm.base
     for link in range(pb.getNumJoints(arm.body, physicsClientId=cell.client)):

@@ -19,6 +19,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from imr.errors import UserError
 from imr.scene.models import Scene
 from imr.scene.vocabulary import OperationType
 from imr.sim3d.cell import Cell
@@ -52,21 +53,33 @@ class Window:
         return f"{self.op} {self.type} {self.workpiece} on {self.machine_1}"
 
 
-def windows(rows: Iterable[Mapping[str, Any]]) -> list[Window]:
-    """schedule.json's rows as windows, in start order."""
-    out = [
-        Window(
-            str(r["operation"]),
-            str(r.get("type") or ""),
-            str(r.get("workpiece") or ""),
-            str(r.get("machine_1") or ""),
-            r.get("machine_2"),
-            r.get("robot"),
-            float(r["start"]),
-            float(r["end"]),
-        )
-        for r in rows
-    ]
+def _window(i: int, row: Any) -> Window:
+    where = f"schedule.json: schedule[{i}]"
+    if not isinstance(row, Mapping) or not isinstance(row.get("operation"), str):
+        raise UserError(f"{where}: a row needs an 'operation' id")
+    try:
+        start, end = float(row["start"]), float(row["end"])
+    except (KeyError, TypeError, ValueError):
+        raise UserError(f"{where}: 'start' and 'end' must be numbers") from None
+    if not (math.isfinite(start) and math.isfinite(end)) or end < start:
+        raise UserError(f"{where}: 'start' and 'end' must be finite, end not before start")
+    machine_2 = row.get("machine_2")
+    return Window(
+        row["operation"],
+        str(row.get("type") or ""),
+        str(row.get("workpiece") or ""),
+        str(row.get("machine_1") or ""),
+        None if machine_2 is None else str(machine_2),
+        None if row.get("robot") is None else str(row["robot"]),
+        start,
+        end,
+    )
+
+
+def windows(rows: Iterable[Any]) -> list[Window]:
+    """schedule.json's rows as windows, in start order; a malformed row is a user error
+    that names it."""
+    out = [_window(i, r) for i, r in enumerate(rows)]
     return sorted(out, key=lambda w: (w.start, w.op))
 
 
@@ -96,13 +109,22 @@ def places(scene: Scene, schedule: list[Window]) -> dict[tuple[str, str], int]:
     answer: dict[tuple[str, str], int] = {}
     for begin, end, _part, machine, ops in sorted(stays, key=lambda s: (s[0], s[2])):
         slots = free_at[machine]
+        count = _capacity(scene, machine)
         place = next((i for i, t in enumerate(slots) if t <= begin), len(slots))
+        if place == len(slots) and len(slots) >= count:  # over capacity: the first to free
+            place = min(range(len(slots)), key=lambda k: slots[k])
         if place == len(slots):
             slots.append(end)
-        slots[place] = end
+        slots[place] = max(slots[place], end)
         for op in ops:
             answer[(op, machine)] = place
     return answer
+
+
+def _capacity(scene: Scene, machine: str) -> int:
+    found = scene.machines_by_id.get(machine)
+    capacity = found.capacity if found is not None else None
+    return capacity if capacity else 1_000_000
 
 
 @dataclass(frozen=True)
@@ -171,7 +193,7 @@ class Timeline:
 
     def pose(self, robot: str, t: float) -> tuple[float, ...]:
         m = self.doing(robot, t)
-        if m is None:
+        if m is None or m.times[-1] <= m.times[0]:  # resting, or a window of no length
             return tuple(self.cell.arms[robot].home)
         k = max(0, min(bisect.bisect_right(m.times, t) - 1, len(m.times) - 2))
         t0, t1 = m.times[k], m.times[k + 1]

@@ -16,7 +16,7 @@ from imr.scene.models import Scene
 from imr.sim3d.cell import Arm, Cell
 from imr.sim3d.geometry import Target, points_to_reach
 
-SHOULDER = 0.4  # metres: a data sheet's reach is from the shoulder, this high above the base
+FAR = 0.1  # metres beyond the data sheet's reach where IK is not even tried
 
 
 @dataclass(frozen=True)
@@ -86,26 +86,46 @@ class RobotReach:
         }
 
 
-def _reason(cell: Cell, arm: Arm, target: Target, distance: float) -> str | None:
-    """Why the arm cannot reach `target`, and what would help; None when it can."""
-    reach = arm.model.reach
-    tool = arm.model.tool_length
-    hopeless = reach is not None and distance > reach + tool + SHOULDER
-    found = None if hopeless else cell.solve(arm, target)  # IK could not get there anyway
-    if found is not None and found.reached:
+def _beyond(arm: Arm, target: Target) -> str | None:
+    """The reason a point is beyond the data sheet's reach, with how far to move the base;
+    None when it is within reach (or the reach is not known)."""
+    model = arm.model
+    if model.reach is None:
         return None
-    out = math.hypot(target.xyz[0] - arm.base[0], target.xyz[1] - arm.base[1])
-    up = target.xyz[2] - arm.base[2]
-    where = f"{out:.2f} m out from the base and {up:+.2f} m above it"
-    if reach is not None and distance > reach + tool:
-        with_tool = f" (with the tool, {reach + tool:.2f} m)" if tool else ""
-        closer = distance - (reach + tool) + 0.05
+    limit = model.reach + model.tool_length
+    x, y, z = target.xyz
+    out = math.hypot(x - arm.base[0], y - arm.base[1])
+    up = z - (arm.base[2] + model.shoulder)
+    distance = math.hypot(out, up)
+    if distance <= limit:
+        return None
+    with_tool = f" (with the tool, {limit:.2f} m)" if model.tool_length else ""
+    head = (
+        f"{distance:.2f} m from its shoulder, beyond the {model.title}'s reach of "
+        f"{model.reach:.2f} m{with_tool}"
+    )
+    if abs(up) < limit:
+        closer = out - math.sqrt(limit**2 - up**2) + 0.05
         return (
-            f"{distance:.2f} m from its base, beyond the {arm.model.title}'s reach of "
-            f"{reach:.2f} m{with_tool}: move the base at least {closer:.2f} m towards it, "
-            "or leave the machine out of the workspace"
+            f"{head}: move the base at least {closer:.2f} m towards it, or leave the "
+            "machine out of the workspace"
         )
-    assert found is not None
+    way = "raise" if up > 0 else "lower"
+    return f"{head}: {way} the base by at least {abs(up) - limit + 0.05:.2f} m"
+
+
+def _reason(cell: Cell, arm: Arm, target: Target) -> str | None:
+    """Why the arm cannot reach `target`, and what would help; None when it can."""
+    beyond = _beyond(arm, target)
+    if beyond is not None and _far_beyond(arm, target):
+        return beyond  # IK could not get there anyway
+    found = cell.solve(arm, target)
+    if found.reached:
+        return None
+    if beyond is not None:
+        return beyond
+    out = math.hypot(target.xyz[0] - arm.base[0], target.xyz[1] - arm.base[1])
+    where = f"{out:.2f} m out from the base and {target.xyz[2] - arm.base[2]:+.2f} m above it"
     if found.error <= 0.005:
         return (
             f"reachable only with the tool tilted {found.angle:.0f} degrees from the direction "
@@ -116,6 +136,13 @@ def _reason(cell: Cell, arm: Arm, target: Target, distance: float) -> str | None
         f"is {where}: a point close to the base or far above or below it is out of a "
         "tool-down pose, so move the base or change its height"
     )
+
+
+def _far_beyond(arm: Arm, target: Target) -> bool:
+    model = arm.model
+    assert model.reach is not None
+    shoulder = (arm.base[0], arm.base[1], arm.base[2] + model.shoulder)
+    return math.dist(shoulder, target.xyz) > model.reach + model.tool_length + FAR
 
 
 def check_reach(cell: Cell) -> list[RobotReach]:
@@ -133,9 +160,9 @@ def check_reach(cell: Cell) -> list[RobotReach]:
                 continue
             missed = []
             for target in points_to_reach(robot, machine, box):
-                distance = math.dist(arm.base, target.xyz)
-                reason = _reason(cell, arm, target, distance)
+                reason = _reason(cell, arm, target)
                 if reason is not None:
+                    distance = math.dist(arm.base, target.xyz)
                     missed.append(Unreachable(robot.id, machine.id, target, distance, reason))
             if not missed:
                 reaches.append(machine.id)
