@@ -2,6 +2,8 @@
 
     .venv/bin/python -m benchmarks.sim3d_bench [--runs 5] [--out benchmarks/results/sim3d.json]
 
+It writes the JSON and, beside it, the same table as Markdown (results/sim3d.md).
+
 Plans and runs `polishing-3d` once, then times `check_run` on its folder `--runs` times in
 this process, each stage apart (building the cell, reach, motions, collisions, keyframes),
 and once more as users start it, `imr check3d DIR`, in a fresh interpreter. Goal: under
@@ -19,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from benchmarks.common import RESULTS, machine_info
+from benchmarks.common import RESULTS, installed, machine_info, measured_on
 from imr import examples
 from imr.pipeline import RunOptions, run
 from imr.report.run_files import write_run
@@ -72,6 +74,7 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--out", type=Path, default=RESULTS / "sim3d.json")
     args = parser.parse_args()
+    started_all = time.perf_counter()
     folder = Path(tempfile.mkdtemp(prefix="imr-sim3d-"))
     _prepare(folder)
     _stages(folder)  # warm-up: the arm models' meshes, the font
@@ -83,14 +86,35 @@ def main() -> None:
     cli = time.perf_counter() - started
     if done.returncode != 0:
         raise SystemExit(f"imr check3d failed: {done.stderr}")
-    print(f"| stage | median of {args.runs} (s) |\n|---|---|")
-    for name, value in medians.items():
-        print(f"| {name} | {value:.2f} |")
-    print(f"| `imr check3d DIR`, a fresh process | {cli:.2f} |")
-    result = {"machine": machine_info(), "runs": args.runs, "median_s": medians,
-              "cli_s": cli, "verdict": done.stdout.strip().splitlines()[-2]}  # fmt: skip
+    started_all = time.perf_counter() - started_all
+    meta = machine_info() | {"elapsed_s": started_all, "pybullet": installed("pybullet")}
+    table = [f"| stage | median of {args.runs} (s) |", "|---|---|"]
+    table += [f"| {name} | {value:.2f} |" for name, value in medians.items()]
+    table.append(f"| `imr check3d DIR`, a fresh process, keyframes included | {cli:.2f} |")
+    verdict = done.stdout.strip().splitlines()[-2]
+    page = [
+        "# The 3D check of the polishing cell with arm models (issue 30)",
+        "",
+        f"{measured_on(meta)} PyBullet {meta['pybullet']}.",
+        "",
+        "`polishing-3d` (3 arms, 9 operations, makespan 6 steps), checked by "
+        "`benchmarks/sim3d_bench.py`. Goal: the whole check under 10 s on 2 cores.",
+        "",
+        *table,
+        "",
+        f"The check's verdict: `{verdict}`",
+    ]
+    print("\n".join(table))
+    result = {
+        "machine": meta,
+        "runs": args.runs,
+        "median_s": medians,
+        "cli_s": cli,
+        "verdict": verdict,
+    }
     args.out.write_text(json.dumps(result, indent=2) + "\n")
-    print(f"wrote {args.out}")
+    args.out.with_suffix(".md").write_text("\n".join(page) + "\n")
+    print(f"wrote {args.out} and {args.out.with_suffix('.md')}")
 
 
 if __name__ == "__main__":
