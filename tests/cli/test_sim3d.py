@@ -84,8 +84,12 @@ def test_validate_lists_each_unreachable_point_and_exits_1(tmp_path: Path) -> No
     assert "ok:" not in result.output  # a scene an arm cannot work is not ok
     assert (
         "1.35 m from its shoulder, beyond the KUKA LBR iiwa 7's reach of 0.80 m (with the "
-        "tool, 0.90 m): move the base at least 0.50 m towards it"
+        "tool, 0.90 m)\n"
     ) in result.output
+    assert (
+        "no base within 40 cm of this one, nor higher or lower, reaches every point of "
+        "Right pallet, Buffer" in result.output
+    )
     ok = _invoke("validate", str(examples.example_file("polishing-3d", "scene.json")))
     assert ok.exit_code == 0, ok.output
     assert "reach: Robot 3 (Franka Panda) really reaches: Polishing table 1, Conveyor belt" in (

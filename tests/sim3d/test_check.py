@@ -15,6 +15,7 @@ from imr.pipeline import RunOptions, run
 from imr.report.run_files import write_run
 from imr.scene import load_scene
 from imr.sim3d.check import KEYFRAMES, RESULT, check_cell, check_run
+from imr.sim3d.keyframes import WIDTH
 
 pytestmark = pytest.mark.sim3d
 
@@ -83,7 +84,7 @@ def test_the_report_shows_the_keyframes_in_a_browser(
     loaded = page.eval_on_selector_all(
         "#check3d figure.keyframe img", "imgs => imgs.map(i => i.complete && i.naturalWidth)"
     )
-    assert loaded == [640] * 6  # every keyframe decoded, at its full width
+    assert loaded == [WIDTH] * 6  # every keyframe decoded, at its full width
     page.add_style_tag(content="header { position: static !important; }")
     section.scroll_into_view_if_needed()
     shot = SCREENSHOT if os.environ.get("IMR_REFRESH_SCREENSHOT") else tmp_path / "sim3d.png"

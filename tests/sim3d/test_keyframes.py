@@ -11,7 +11,7 @@ from imr.errors import UserError
 from imr.scene import load_scene
 from imr.sim3d.cell import Cell
 from imr.sim3d.collisions import Contact
-from imr.sim3d.keyframes import CAPTION, HEIGHT, WIDTH, Shot, instants, render
+from imr.sim3d.keyframes import CAPTION_LINE, CAPTION_PAD, HEIGHT, WIDTH, Shot, instants, render
 from imr.sim3d.motion import Timeline, Window, plan_motions
 from tests.conftest import DATA
 
@@ -72,7 +72,7 @@ def test_a_keyframe_shows_the_cell_and_says_what_each_robot_does(tmp_path: Path)
         "Right arm": "at home",
     }
     pixels = matplotlib.image.imread(frame.path)[..., :3]
-    assert pixels.shape[:2] == (round(HEIGHT / (1 - CAPTION)), WIDTH)
+    assert pixels.shape[:2] == (HEIGHT + CAPTION_PAD + 3 * CAPTION_LINE, WIDTH)  # 2 arms: 3 lines
     picture = pixels[: HEIGHT - 20]
     colours = {tuple(round(float(c), 1) for c in px) for px in picture.reshape(-1, 3)[::37]}
     assert len(colours) > 20  # arms, machines, shading: not a blank or one-colour image

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -85,10 +86,32 @@ def test_reach_lists_unreachable_points_with_distance_and_reason() -> None:
     lines = answer.lines()
     assert lines[0] == "R (UFactory xArm 6) really reaches: no machine"
     assert "R cannot reach Table.Place_Point at (1.50, 0.00, 0.50)" in lines[1]
-    assert (
+    assert lines[1].endswith(
         "1.50 m from its shoulder, beyond the UFactory xArm 6's reach of 0.70 m (with the "
-        "tool, 0.80 m): move the base at least 0.75 m towards it" in lines[1]
+        "tool, 0.80 m)"
     )
+    assert lines[-1] == (
+        "  no base within 40 cm of this one, nor higher or lower, reaches every point of "
+        "Table: change the workspace or move machines"
+    )
+
+
+def test_the_base_move_it_suggests_is_enough_when_followed() -> None:
+    with Cell(_cell_scene("xarm6", (0.95, 0.0, 0.5))) as short:
+        (answer,) = check_reach(short)
+    assert not answer.ok
+    found = re.search(
+        r"put the base at \((-?[\d.]+), (-?[\d.]+)\), ([\d.]+) cm towards Table "
+        r"\(checked with IK\)",
+        answer.fix,
+    )
+    assert found, answer.fix
+    moved = _cell_scene("xarm6", (0.95, 0.0, 0.5)).model_dump(mode="json")
+    moved["robots"][0]["position"] = [float(found[1]), float(found[2])]
+    with Cell(Scene.model_validate(moved)) as there:
+        (again,) = check_reach(there)
+    assert again.ok and again.reaches == ("Table",)
+    assert 5 <= float(found[3]) <= 40
 
 
 def test_reach_says_what_the_workspace_leaves_out() -> None:
@@ -116,15 +139,20 @@ def test_an_arm_from_a_urdf_path_reaches_with_its_last_link() -> None:
         assert not near.solve(arm, Target("far", (2.0, 0.0, 0.5))).reached
     with Cell(_cell_scene(urdf, (2.0, 0.0, 0.5))) as far:
         (answer,) = check_reach(far)
-    assert "the nearest pose the arm finds leaves the tool" in answer.problems[0].reason
+    assert answer.problems[0].reason.startswith("no pose with the tool down comes closer than")
+    assert "the point is 2.00 m out from the base and +0.20 m above it" in (
+        answer.problems[0].reason
+    )
 
 
-def test_a_point_high_above_the_base_says_to_raise_it() -> None:
+def test_a_point_far_above_the_base_is_measured_from_the_shoulder() -> None:
     with Cell(_cell_scene("panda", (0.05, 0.0, 2.5))) as high:
         (answer,) = check_reach(high)
-    reason = answer.problems[0].reason
-    assert reason.startswith("1.87 m from its shoulder, beyond the Franka Panda's reach")
-    assert reason.endswith("raise the base by at least 1.06 m")
+    assert (
+        answer.problems[0].reason
+        == "1.87 m from its shoulder, beyond the Franka Panda's reach of 0.85 m"
+    )
+    assert answer.fix.startswith("no base within 40 cm of this one, nor higher or lower")
 
 
 def test_the_base_is_turned_by_its_yaw_and_the_tool_hangs_past_the_flange() -> None:

@@ -32,7 +32,9 @@ EveryOpt = Annotated[
 def print_check(result: Check3D) -> None:
     """The check's lines: contacts and unreachable points on stderr, the rest on stdout."""
     for line in result.lines():
-        failing = line.startswith(("collision", "suggested zone", "error", "  ", "3D check FAILED"))
+        failing = line.startswith(
+            ("collision", "too close", "suggested zone", "error", "  ", "3D check FAILED")
+        )
         (err if failing and not result.ok else out).print(line, markup=False, soft_wrap=True)
 
 

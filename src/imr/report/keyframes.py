@@ -88,7 +88,7 @@ def _frames(run_dir: Path, data: dict[str, Any]) -> str:
             doing = f"{frame['contact']} (in red). {doing}"
         figures.append(
             f'<figure class="keyframe"><img src="{data_uri(path)}" alt="{esc(when)}: '
-            f'{esc(doing)}" width="640" height="420"><figcaption><b>{esc(when)}</b> '
+            f'{esc(doing)}"><figcaption><b>{esc(when)}</b> '
             f"{esc(doing)}</figcaption></figure>"
         )
     if not figures:

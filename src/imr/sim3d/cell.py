@@ -7,8 +7,10 @@ in one process never share state. Use it as a context manager.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import random
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from types import TracebackType
 from typing import Any
@@ -73,7 +75,7 @@ class Cell:
         self.pb = pybullet()
         self.scene = scene
         self.client = self.pb.connect(self.pb.DIRECT)
-        self._solved: dict[tuple[str, Vec, Vec], Solution] = {}
+        self._solved: dict[tuple[str, Vec, Vec, Vec, int], Solution] = {}
         try:
             self.boxes: dict[str, Box] = {}
             self.machine_bodies: dict[str, int] = {}
@@ -187,11 +189,13 @@ class Cell:
         turned[0] = min(max(arm.home[0] + turn, arm.lower[0]), arm.upper[0])
         return [list(arm.home), turned] if abs(turn) > 0.3 else [list(arm.home)]
 
-    def solve(self, arm: Arm, target: Target, rounds: int = 8) -> Solution:
+    def solve(
+        self, arm: Arm, target: Target, rounds: int = 8, restarts: int = RESTARTS
+    ) -> Solution:
         """Inverse kinematics: joint values putting the tool's tip on the target with the
         target's tool angles, and how close they come. The home pose is the rest pose, so
         the answers of nearby targets are alike (motions between them stay short)."""
-        key = (arm.robot, target.xyz, target.angles)
+        key = (arm.robot, arm.base, target.xyz, target.angles, restarts)
         if key not in self._solved:
             rank = lambda s: (not s.reached, s.error, s.angle)  # noqa: E731
             best = min(
@@ -199,7 +203,7 @@ class Cell:
                 key=rank,
             )
             shuffle = random.Random(len(self._solved))
-            for _ in range(RESTARTS if not best.reached else 0):
+            for _ in range(restarts if not best.reached else 0):
                 seed = [
                     shuffle.uniform(lo, hi) for lo, hi in zip(arm.lower, arm.upper, strict=True)
                 ]
@@ -256,6 +260,26 @@ class Cell:
             if best.reached and best.error < 1e-3:
                 break
         return best
+
+    @contextlib.contextmanager
+    def standing_at(self, arm: Arm, base: Vec) -> Iterator[None]:
+        """The arm's base moved to `base` for a moment (to try where it could stand)."""
+        before = arm.base
+        self._place_base(arm, base)
+        try:
+            yield
+        finally:
+            self._place_base(arm, before)
+
+    def _place_base(self, arm: Arm, base: Vec) -> None:
+        """Put the base link's frame at `base`. PyBullet moves a body by its centre of mass,
+        which URDFs often put away from the link's frame, so that offset is added back."""
+        pb, client = self.pb, self.client
+        info = pb.getDynamicsInfo(arm.body, -1, physicsClientId=client)
+        frame = _quaternion((0.0, 0.0, arm.yaw))
+        position, orientation = pb.multiplyTransforms(base, frame, info[3], info[4])
+        pb.resetBasePositionAndOrientation(arm.body, position, orientation, physicsClientId=client)
+        arm.base = base
 
     # --- contacts -------------------------------------------------------------------------
     def closest(self, a: int, b: int, margin: float) -> tuple[float, Vec] | None:

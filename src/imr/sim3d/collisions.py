@@ -40,6 +40,11 @@ class Contact:
     closest: float | None = None  # when they come closest (`distance`, at `near`)
 
     @property
+    def kind(self) -> str:
+        """ "collision" when the shapes overlap, "too close" when only the margin is broken."""
+        return "collision" if self.distance < 0 else "too close"
+
+    @property
     def worst(self) -> float:
         return self.time if self.closest is None else self.closest
 
@@ -60,11 +65,13 @@ class Contact:
         mine = self.what or "resting at home"
         if self.machine:
             return (
-                f"collision at {when}: {self.robot} ({mine}) and machine {self.other} {gap} "
+                f"{self.kind} at {when}: {self.robot} ({mine}) and machine {self.other} {gap} "
                 f"{at}; move the robot or the machine apart, or make the machine lower"
             )
         theirs = self.other_what or "resting at home"
-        text = f"collision at {when}: {self.robot} ({mine}) and {self.other} ({theirs}) {gap} {at}"
+        text = (
+            f"{self.kind} at {when}: {self.robot} ({mine}) and {self.other} ({theirs}) {gap} {at}"
+        )
         if self.zone:
             return f"{text}; a zone of {' + '.join(self.zone)} would keep them apart"
         idle = self.robot if self.operation is None else self.other

@@ -18,10 +18,11 @@ from imr.sim3d.collisions import Contact
 from imr.sim3d.geometry import Vec
 from imr.sim3d.motion import Motion, Timeline
 
-WIDTH, HEIGHT = 640, 420
+WIDTH, HEIGHT = 800, 520
 MAX_KEYFRAMES = 12
 FOV = 45.0  # degrees, vertical
-CAPTION = 0.16  # of the height: the strip under the picture that says what each robot does
+YAW, PITCH = -20.0, -50.0  # degrees: from -y, a little from the left, and well above
+CAPTION_LINE, CAPTION_PAD = 17, 10  # pixels: the strip under the picture, a line a robot
 
 
 MAX_EVERY = 200  # keyframes --every may ask for
@@ -111,11 +112,11 @@ def _camera(cell: Cell) -> tuple[list[float], list[float]]:
     low = [min(c[k] for c in corners) for k in range(3)]
     high = [max(c[k] for c in corners) for k in range(3)]
     centre = [(lo + hi) / 2 for lo, hi in zip(low, high, strict=True)]
-    distance = max(1.0, math.dist(low, high) / 2)
+    distance = 0.4 * math.dist(low, high)  # too near: it steps back until all fits
     pb = cell.pb
     projection = list(pb.computeProjectionMatrixFOV(FOV, WIDTH / HEIGHT, 0.05, 50))
-    for _ in range(30):  # step back until every corner is inside the picture
-        view = list(pb.computeViewMatrixFromYawPitchRoll(centre, distance, 0, -40, 0, 2))
+    for _ in range(60):  # step back until every corner is inside the picture
+        view = list(pb.computeViewMatrixFromYawPitchRoll(centre, distance, YAW, PITCH, 0, 2))
         pixels = [_pixel(c, view, projection) for c in corners]
         if all(8 <= x <= WIDTH - 8 and 8 <= y <= HEIGHT - 8 for x, y in pixels):
             break
@@ -137,7 +138,8 @@ def _pixel(
 
 
 PART_HALF = (0.06, 0.06, 0.01)  # metres: a part drawn as a plate (pictures only)
-PART_RGBA = (0.85, 0.45, 0.1, 1.0)
+SPREAD = 0.14  # metres between parts drawn on one point
+PART_RGBA = (0.85, 0.2, 0.8, 1.0)  # magenta: no bundled arm has it
 
 
 def _part_places(timeline: Timeline, t: float, tips: dict[str, Vec]) -> dict[str, Vec]:
@@ -168,7 +170,11 @@ def _part_places(timeline: Timeline, t: float, tips: dict[str, Vec]) -> dict[str
 def _draw_parts(cell: Cell, timeline: Timeline, t: float, bodies: dict[str, int]) -> None:
     pb = cell.pb
     tips = {r: cell.tool_tip(arm)[0] for r, arm in cell.arms.items()}
+    seen: dict[tuple[float, ...], int] = {}
     for part, (x, y, z) in _part_places(timeline, t, tips).items():
+        spot = (round(x, 3), round(y, 3), round(z, 3))
+        k = seen[spot] = seen.get(spot, -1) + 1  # parts on one point: side by side
+        x, y = x + SPREAD * (k % 3), y + SPREAD * (k // 3)
         if part not in bodies:
             look = pb.createVisualShape(
                 pb.GEOM_BOX, halfExtents=PART_HALF, rgbaColor=PART_RGBA, physicsClientId=cell.client
@@ -223,8 +229,8 @@ def render(
     for stale in folder.glob("keyframe_*.png"):
         stale.unlink()
     view, projection = _camera(cell)
-    font, bold = ImageFont.load_default(size=11), ImageFont.load_default(size=13)
-    strip = round(HEIGHT * CAPTION / (1 - CAPTION))
+    font, bold = ImageFont.load_default(size=13), ImageFont.load_default(size=15)
+    strip = CAPTION_PAD + CAPTION_LINE * max(3, len(cell.arms))
     frames = []
     parts: dict[str, int] = {}
     for n, shot in enumerate(shots, 1):
@@ -259,10 +265,13 @@ def render(
         draw.text((8, 6), when, fill="black", font=bold)
         line = shot.contact.line(seconds) if shot.contact else ""
         if shot.contact is not None:
-            what = f"{shot.contact.robot} and {shot.contact.other} touch (in red)"
-            draw.text((8, 24), what, fill=HIGHLIGHT_TEXT, font=bold)
+            verb = "collide" if shot.contact.kind == "collision" else "are too close"
+            what = f"{shot.contact.robot} and {shot.contact.other} {verb} (in red)"
+            draw.text((8, 26), what, fill=HIGHLIGHT_TEXT, font=bold)
         for k, (robot, what) in enumerate(doing.items()):
-            draw.text((8, HEIGHT + 4 + 14 * k), f"{robot}: {what}", fill="#222", font=font)
+            draw.text(
+                (8, HEIGHT + 4 + CAPTION_LINE * k), f"{robot}: {what}", fill="#222", font=font
+            )
         path = folder / f"keyframe_{n:02d}.png"
         image.save(path, optimize=False)
         frames.append(Keyframe(t, path, doing, line))

@@ -9,12 +9,13 @@ derived from it.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import Any
 
 from imr.scene.models import Scene
 from imr.sim3d.cell import Arm, Cell
-from imr.sim3d.geometry import Target, points_to_reach
+from imr.sim3d.geometry import Target, Vec, points_to_reach
 
 FAR = 0.1  # metres beyond the data sheet's reach where IK is not even tried
 
@@ -56,6 +57,7 @@ class RobotReach:
     listed: tuple[str, ...]
     reaches: tuple[str, ...]  # machines all of whose points it reaches
     problems: tuple[Unreachable, ...]  # points of listed machines it cannot reach
+    fix: str = ""  # the smallest base move, checked with IK, that reaches the workspace
 
     @property
     def extra(self) -> tuple[str, ...]:
@@ -70,6 +72,7 @@ class RobotReach:
         really = ", ".join(self.reaches) or "no machine"
         head = f"{self.robot} ({self.model}) really reaches: {really}"
         lines = [head] + [f"  {p.line()}" for p in self.problems]
+        lines += [f"  {self.fix}"] if self.fix else []
         if self.extra:
             lines.append(
                 f"  it also reaches {', '.join(self.extra)}, which its workspace does not list"
@@ -83,39 +86,32 @@ class RobotReach:
             "workspace": list(self.listed),
             "reaches": list(self.reaches),
             "unreachable": [p.to_json() for p in self.problems],
+            "fix": self.fix,
         }
 
 
 def _beyond(arm: Arm, target: Target) -> str | None:
-    """The reason a point is beyond the data sheet's reach, with how far to move the base;
-    None when it is within reach (or the reach is not known)."""
+    """The reason a point is beyond the data sheet's reach; None when it is within reach
+    (or the reach is not known). What to move is worked out per machine (`find_fix`)."""
     model = arm.model
     if model.reach is None:
         return None
     limit = model.reach + model.tool_length
     x, y, z = target.xyz
     out = math.hypot(x - arm.base[0], y - arm.base[1])
-    up = z - (arm.base[2] + model.shoulder)
-    distance = math.hypot(out, up)
+    distance = math.hypot(out, z - (arm.base[2] + model.shoulder))
     if distance <= limit:
         return None
-    with_tool = f" (with the tool, {limit:.2f} m)" if model.tool_length else ""
-    head = (
-        f"{distance:.2f} m from its shoulder, beyond the {model.title}'s reach of "
+    digits = 2 if round(distance, 2) > round(limit, 2) else 3  # never "0.90 beyond 0.90"
+    with_tool = f" (with the tool, {limit:.{digits}f} m)" if model.tool_length else ""
+    return (
+        f"{distance:.{digits}f} m from its shoulder, beyond the {model.title}'s reach of "
         f"{model.reach:.2f} m{with_tool}"
     )
-    if abs(up) < limit:
-        closer = out - math.sqrt(limit**2 - up**2) + 0.05
-        return (
-            f"{head}: move the base at least {closer:.2f} m towards it, or leave the "
-            "machine out of the workspace"
-        )
-    way = "raise" if up > 0 else "lower"
-    return f"{head}: {way} the base by at least {abs(up) - limit + 0.05:.2f} m"
 
 
 def _reason(cell: Cell, arm: Arm, target: Target) -> str | None:
-    """Why the arm cannot reach `target`, and what would help; None when it can."""
+    """Why the arm cannot reach `target`; None when it can."""
     beyond = _beyond(arm, target)
     if beyond is not None and _far_beyond(arm, target):
         return beyond  # IK could not get there anyway
@@ -132,17 +128,105 @@ def _reason(cell: Cell, arm: Arm, target: Target) -> str | None:
             f"asked (straight down unless the point gives rx, ry, rz); it is {where}"
         )
     return (
-        f"the nearest pose the arm finds leaves the tool {found.error * 100:.1f} cm away; it "
-        f"is {where}: a point close to the base or far above or below it is out of a "
-        "tool-down pose, so move the base or change its height"
+        f"no pose with the tool down comes closer than {found.error * 100:.1f} cm; the point "
+        f"is {where}"
     )
 
 
-def _far_beyond(arm: Arm, target: Target) -> bool:
+def _far_beyond(arm: Arm, target: Target, base: Vec | None = None) -> bool:
+    """The target is further from the shoulder (of an arm standing at `base`, else where
+    it stands) than the data sheet's reach, the tool and `FAR`."""
     model = arm.model
-    assert model.reach is not None
-    shoulder = (arm.base[0], arm.base[1], arm.base[2] + model.shoulder)
+    if model.reach is None:
+        return False
+    x, y, z = base or arm.base
+    shoulder = (x, y, z + model.shoulder)
     return math.dist(shoulder, target.xyz) > model.reach + model.tool_length + FAR
+
+
+STEP = 0.025  # metres between the base positions tried
+TRIES = 16  # so up to 40 cm each way
+DIRECTIONS = 16  # around the base, besides towards each machine and their middle
+SEARCH_SECONDS = 4.0  # per robot: past it, the search says it found nothing nearby
+
+
+MAX_CHECKS = 5
+
+
+def _reaches_there(scene: Scene, robot_id: str, base: Vec, targets: list[Target]) -> bool:
+    """Whether the robot, standing at `base` in a cell of its own, reaches every target."""
+    data = scene.model_dump(mode="json")
+    for robot in data["robots"]:
+        if robot["id"] == robot_id:
+            robot["position"] = [base[0], base[1]]
+            robot["arm"]["height"] = base[2]
+    with Cell(type(scene).model_validate(data)) as there:
+        arm = there.arms[robot_id]
+        return all(there.solve(arm, t).reached for t in targets)
+
+
+def _moves(cell: Cell, arm: Arm, machines: list[str]) -> list[tuple[float, Vec, str]]:
+    """Base positions to try, nearest first, in steps of 2.5 cm: towards each machine of the
+    workspace and towards their middle, in 16 directions around, up and down."""
+    x, y, z = arm.base
+    ways: dict[str, tuple[float, float]] = {}
+    centres = [cell.boxes[m].centre for m in machines]
+    middle = (sum(c[0] for c in centres) / len(centres), sum(c[1] for c in centres) / len(centres))
+    for name, (cx, cy) in [*zip(machines, centres, strict=True), ("the middle of them", middle)]:
+        length = math.hypot(cx - x, cy - y)
+        if length > 0:
+            ways[f"towards {name}"] = ((cx - x) / length, (cy - y) / length)
+    for k in range(DIRECTIONS):
+        angle = 2 * math.pi * k / DIRECTIONS
+        ways[f"along x {math.cos(angle):+.2f}, y {math.sin(angle):+.2f}"] = (
+            math.cos(angle),
+            math.sin(angle),
+        )
+    moves = []
+    for k in range(1, TRIES + 1):
+        d = k * STEP
+        far = f"{round(d * 100, 1):g} cm"
+        for way, (ux, uy) in ways.items():
+            nx, ny = x + ux * d, y + uy * d
+            moves.append((d, (nx, ny, z), f"put the base at ({nx:.3f}, {ny:.3f}), {far} {way}"))
+        moves.append((d, (x, y, z + d), f"raise the base to {z + d:.3f} m (by {far})"))
+        if z - d >= 0:
+            moves.append((d, (x, y, z - d), f"lower the base to {z - d:.3f} m (by {far})"))
+    return moves
+
+
+def find_fix(cell: Cell, arm: Arm, machines: list[str], missed: list[Target]) -> str:
+    """The smallest move of the base from which IK reaches every point of every machine
+    in `machines` (the missed ones are tried first), or why there is none within 40 cm."""
+    robot = cell.scene.robots_by_id[arm.robot]
+    everything = list(missed) + [
+        t
+        for m in machines
+        for t in points_to_reach(robot, cell.scene.machines_by_id[m], cell.boxes[m])
+        if t not in missed
+    ]
+    names = ", ".join(machines)
+    checks, started = 0, time.perf_counter()
+    for _, base, advice in _moves(cell, arm, machines):
+        if any(_far_beyond(arm, t, base) for t in everything):
+            continue  # hopeless from there: no IK needed to tell
+        if time.perf_counter() - started > SEARCH_SECONDS:
+            return (
+                f"no base found nearby, in {SEARCH_SECONDS:g} s of trying, reaches every "
+                f"point of {names}: change the workspace or move machines"
+            )
+        with cell.standing_at(arm, base):
+            if not all(cell.solve(arm, t, rounds=4, restarts=0).reached for t in everything):
+                continue
+        checks += 1  # IK depends on where it starts: check in a cell built as validate does
+        if _reaches_there(cell.scene, arm.robot, base, everything):
+            return f"to reach every point of {names}: {advice} (checked with IK)"
+        if checks == MAX_CHECKS:
+            break
+    return (
+        f"no base within {round(TRIES * STEP * 100):g} cm of this one, nor higher or "
+        f"lower, reaches every point of {names}: change the workspace or move machines"
+    )
 
 
 def check_reach(cell: Cell) -> list[RobotReach]:
@@ -168,9 +252,17 @@ def check_reach(cell: Cell) -> list[RobotReach]:
                 reaches.append(machine.id)
             elif machine.id in robot.workspace:
                 problems += missed
+
+        placed = [m for m in robot.workspace if m in cell.boxes]
+        fix = find_fix(cell, arm, placed, [p.point for p in problems]) if problems else ""
         answers.append(
             RobotReach(
-                robot.id, arm.model.title, tuple(robot.workspace), tuple(reaches), tuple(problems)
+                robot.id,
+                arm.model.title,
+                tuple(robot.workspace),
+                tuple(reaches),
+                tuple(problems),
+                fix,
             )
         )
     return answers
