@@ -51,7 +51,9 @@ def test_a_failed_check_lists_its_contacts_and_shows_the_keyframes(
         "ok": False, "margin_m": 0.02, "seconds": False, "samples": 30, "wall_time": 1.2,
         "reach": [{"robot": "Robot 1", "model": "Franka Panda", "workspace": ["Pallet"],
                    "reaches": [], "unreachable": [{"robot": "Robot 1", "point": "Pallet.P",
-                                                   "reason": "1.20 m from its base"}]}],
+                                                   "reason": "1.20 m from its base",
+                                                   "line": "Robot 1 cannot reach Pallet.P: "
+                                                           "1.20 m from its base"}]}],
         "contact_lines": ["collision at step 1.50: Robot 1 (<O4>) and Robot 2 (O2) overlap"],
         "keyframes": [
             {"time": 1.5, "file": "keyframe_01.png", "doing": {"Robot 1": "O4 transport"}},

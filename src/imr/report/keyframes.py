@@ -36,21 +36,14 @@ def _verdict(data: dict[str, Any]) -> str:
         else f'<p class="bad">Failed: {len(unreached)} unreachable point(s), '
         f"{len(contacts)} contact(s).</p>"
     )
-    lines = [esc(line) for line in contacts] + [
-        esc(f"{p.get('robot')} cannot reach {p.get('point')}: {p.get('reason')}") for p in unreached
+    fixes = [r.get("fix") for r in data.get("reach") or [] if r.get("fix")]
+    written = [
+        *contacts,
+        *(data.get("zone_lines") or []),
+        *(p.get("line") for p in unreached),
+        *fixes,
     ]
-    unit = "s" if data.get("seconds") else "steps"
-    before, after = data.get("makespan"), data.get("zoned_makespan")
-    cost = (
-        f"; with it the same plan takes {after:g} {unit} instead of {before:g}"
-        if isinstance(before, int | float) and isinstance(after, int | float)
-        else ""
-    )
-    lines += [
-        f"suggested zone: <code>{esc(json.dumps(z))}</code> (add it to the scene's "
-        f'"zones"{esc(cost)})'
-        for z in data.get("suggested_zones") or []
-    ]
+    lines = [esc(line) for line in written]
     listing = "<ul>" + "".join(f"<li>{line}</li>" for line in lines) + "</ul>" if lines else ""
     margin = float(data.get("margin_m") or 0) * 100
     note = (

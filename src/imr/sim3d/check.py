@@ -50,6 +50,20 @@ class Check3D:
         unique = {json.dumps(c.suggested_zone()): c.suggested_zone() for c in self.contacts}
         return [z for z in unique.values() if z is not None]
 
+    def zone_lines(self) -> list[str]:
+        """One line per suggested zone, with what it costs when that was worked out."""
+        cost = ""
+        if self.makespan is not None and self.zoned_makespan is not None:
+            unit = "s" if self.seconds else "steps"
+            cost = (
+                f"; with it the same plan takes {self.zoned_makespan:g} {unit} instead of "
+                f"{self.makespan:g}"
+            )
+        return [
+            f'suggested zone: {json.dumps(z)}  (add it to the scene\'s "zones"{cost})'
+            for z in self.zones()
+        ]
+
     @property
     def ok(self) -> bool:
         return not self.contacts and not self.unplaced and all(r.ok for r in self.reach)
@@ -59,17 +73,7 @@ class Check3D:
         lines = [line for r in self.reach for line in r.lines()]
         lines += [f"error: {u}" for u in self.unplaced]
         lines += [c.line(self.seconds) for c in self.contacts]
-        unit = "s" if self.seconds else "steps"
-        cost = ""
-        if self.makespan is not None and self.zoned_makespan is not None:
-            cost = (
-                f"; with it the same plan takes {self.zoned_makespan:g} {unit} instead of "
-                f"{self.makespan:g}"
-            )
-        lines += [
-            f'suggested zone: {json.dumps(z)}  (add it to the scene\'s "zones"{cost})'
-            for z in self.zones()
-        ]
+        lines += self.zone_lines()
         unreached = sum(len(r.problems) for r in self.reach)
         verdict = "passed" if self.ok else "FAILED"
         lines.append(
@@ -93,6 +97,7 @@ class Check3D:
             "unplaced": self.unplaced,
             "contacts": [c.to_json() for c in self.contacts],
             "contact_lines": [c.line(self.seconds) for c in self.contacts],
+            "zone_lines": self.zone_lines(),
             "keyframes": [k.to_json() for k in self.keyframes],
         }
 

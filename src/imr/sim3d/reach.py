@@ -39,6 +39,7 @@ class Unreachable:
 
     def to_json(self) -> dict[str, Any]:
         return {
+            "line": self.line(),
             "robot": self.robot,
             "machine": self.machine,
             "point": self.point.name,
@@ -97,9 +98,7 @@ def _beyond(arm: Arm, target: Target) -> str | None:
     if model.reach is None:
         return None
     limit = model.reach + model.tool_length
-    x, y, z = target.xyz
-    out = math.hypot(x - arm.base[0], y - arm.base[1])
-    distance = math.hypot(out, z - (arm.base[2] + model.shoulder))
+    distance = _from_shoulder(arm, target)
     if distance <= limit:
         return None
     digits = 2 if round(distance, 2) > round(limit, 2) else 3  # never "0.90 beyond 0.90"
@@ -139,9 +138,13 @@ def _far_beyond(arm: Arm, target: Target, base: Vec | None = None) -> bool:
     model = arm.model
     if model.reach is None:
         return False
+    return _from_shoulder(arm, target, base) > model.reach + model.tool_length + FAR
+
+
+def _from_shoulder(arm: Arm, target: Target, base: Vec | None = None) -> float:
+    """Metres from the arm's shoulder (standing at `base`, else where it stands)."""
     x, y, z = base or arm.base
-    shoulder = (x, y, z + model.shoulder)
-    return math.dist(shoulder, target.xyz) > model.reach + model.tool_length + FAR
+    return math.dist((x, y, z + arm.model.shoulder), target.xyz)
 
 
 STEP = 0.025  # metres between the base positions tried
